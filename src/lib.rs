@@ -1,0 +1,23 @@
+//! # flexwing
+//!
+//! Nonlinear aeroelastic simulation and optimal manoeuvre design of very flexible wings:
+//! a geometrically-exact beam coupled with an unsteady vortex lattice method, rigid-body
+//! motion in quaternions, and single-shooting optimal control of the ailerons, run from
+//! declarative YAML studies into a Parquet data lake.
+//!
+//! Frames (as in the paper): G global, A body-attached, B local beam frame. SI units inside.
+//!
+//! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
+
+pub mod bench;
+pub mod beam;
+pub mod cli;
+pub mod math;
+
+/// Library-level error for the glue code (benchmarks, CLI dispatch).
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A beam model or solver error.
+    #[error(transparent)]
+    Beam(#[from] beam::BeamError),
+}

@@ -1,0 +1,3 @@
+//! Rotations (CRV, quaternions, skew matrices, tangent operator) and B-splines.
+
+pub mod rotation;

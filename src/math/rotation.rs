@@ -1,0 +1,1 @@
+//! Rotation parametrisations: skew matrices, Cartesian rotation vectors (CRV), quaternions.
