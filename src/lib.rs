@@ -9,8 +9,8 @@
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
 
-pub mod bench;
 pub mod beam;
+pub mod bench;
 pub mod cli;
 pub mod math;
 
