@@ -1,4 +1,25 @@
-//! Geometrically-exact beam (displacement based, Geradin & Cardona).
+//! Geometrically-exact beam (displacement based, Geradin & Cardona 2001; the formulation of
+//! SHARPy's xbeam): 3-node quadratic elements, nodal positions and CRVs in the body frame A,
+//! coupled with the rigid-body motion of A (paper eq. 1) and its quaternion kinematics (eq. 2).
+//!
+//! - [`model`]: nodes, elements, sections, constraints, body-frame degrees of freedom.
+//! - [`element`]: the element residual (elastic, inertial, weight), generic over the scalar.
+//! - [`assembly`]: global residual and exact Jacobians (dual numbers), sparse LU.
+//! - [`statics`]: Newton–Raphson with load stepping.
+//! - [`modal`]: natural frequencies and modes about a static state.
+//! - [`dynamics`]: Newmark-β time marching with prescribed or free motion of A.
+
+pub mod assembly;
+pub mod element;
+pub mod loads;
+pub mod model;
+pub mod state;
+pub mod statics;
+
+pub use loads::{LoadFrame, NodalLoad, StaticLoads};
+pub use model::{BeamModel, BodyDofs, LumpedMass, Section, TranslationAxis};
+pub use state::{BeamState, BodyState};
+pub use statics::{NewtonSettings, SolveStatus, StaticSolution, solve_static};
 
 /// Errors of beam model construction and solution.
 #[derive(Debug, thiserror::Error)]
@@ -6,4 +27,10 @@ pub enum BeamError {
     /// The model description is inconsistent.
     #[error("invalid beam model: {0}")]
     InvalidModel(String),
+    /// Solver settings out of range.
+    #[error("invalid solver settings: {0}")]
+    InvalidSettings(String),
+    /// A numerical failure (singular matrix, non-finite values).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
 }

@@ -1,0 +1,353 @@
+//! The geometrically-exact 3-node beam element (Geradin & Cardona 2001, ch. 5; the
+//! displacement-based formulation of SHARPy's xbeam), written once for a generic scalar so
+//! that its Jacobians (tangent stiffness, gyroscopic and mass matrices) follow exactly from
+//! forward-mode dual numbers.
+//!
+//! Unknowns per node, in the body frame A: position `R` (m) and CRV `ψ` of `C^{AB}` (rad).
+//! Interpolation: `R(ξ) = Σ Nᵢ Rᵢ`, `ψ(ξ) = Σ Nᵢ ψᵢ` with quadratic Lagrange polynomials.
+//! Strains in B: `γ = Cᵀ R' − γ₀`, `κ = T(ψ) ψ' − κ₀`; section forces `[F; M] = S [γ; κ]`.
+//! Virtual work of the internal forces, with `δγ = Cᵀ δR' + (Cᵀ R')~ T δψ` and
+//! `δκ = T δψ' + D(ψ, ψ') δψ`:
+//!   `r_Rᵢ = ∫ Nᵢ' C F ds`, `r_ψᵢ = ∫ [Nᵢ Tᵀ (F × Cᵀ R') + Nᵢ Dᵀ M + Nᵢ' Tᵀ M] ds`.
+//! Inertia (paper eq. 1 in A, after Hesse & Palacios 2014): the absolute acceleration of
+//! the reference point, in A, is `a = a₀ + ω̇ × R + ω × (ω × R) + 2 ω × Ṙ + R̈`, the absolute
+//! angular velocity of the section, in B, `Ω = Cᵀ ω + T ψ̇`, and its rate
+//! `Ω̇ = (Cᵀ ω) × (T ψ̇) + Cᵀ ω̇ + D(ψ, ψ̇) ψ̇ + T ψ̈`. The section's inertial force (minus
+//! its weight) and moment about the reference point are, in B,
+//! `f = m (Cᵀ a + Ω̇ × ξ + Ω × (Ω × ξ) − Cᵀ g)`, `m_s = ξ × f + J Ω̇ + Ω × J Ω`, and enter as
+//! `r_Rᵢ += ∫ Nᵢ C f`, `r_ψᵢ += ∫ Nᵢ Tᵀ m_s`, and in the body-frame equations
+//! `F_A += ∫ C f`, `M_A += ∫ (R × C f + C m_s)`.
+
+use nalgebra::{Matrix3, RealField, Vector3};
+
+use super::model::{BeamModel, Section};
+use crate::math::rotation::{crv_to_rotation, crv_unwrap_near, real_part, tangent, tangent_derivative};
+
+/// Gauss–Legendre points and weights on [−1, 1].
+const GAUSS2: [(f64, f64); 2] = [(-0.577_350_269_189_625_8, 1.0), (0.577_350_269_189_625_8, 1.0)];
+const GAUSS3: [(f64, f64); 3] =
+    [(-0.774_596_669_241_483_4, 5.0 / 9.0), (0.0, 8.0 / 9.0), (0.774_596_669_241_483_4, 5.0 / 9.0)];
+
+#[inline(always)]
+fn cst<T: RealField>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// One integration point of an element, precomputed on the reference geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaussPoint {
+    /// Shape function values Nᵢ.
+    pub n: [f64; 3],
+    /// Shape function derivatives dNᵢ/ds (1/m), s the reference arc length.
+    pub dn: [f64; 3],
+    /// Integration weight times ds/dξ (m).
+    pub weight: f64,
+    /// Reference strains γ₀ (–) and curvatures κ₀ (1/m) in B.
+    pub gamma0: Vector3<f64>,
+    /// Reference curvature κ₀ (1/m).
+    pub kappa0: Vector3<f64>,
+}
+
+/// Integration data of one element: 2-point (reduced) Gauss for the elastic forces, which
+/// avoids shear locking of the quadratic element, 3-point for inertia and weight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElementGeometry {
+    /// Points for the elastic forces.
+    pub stiffness_points: Vec<GaussPoint>,
+    /// Points for inertia and gravity.
+    pub mass_points: Vec<GaussPoint>,
+}
+
+fn shape(xi: f64) -> ([f64; 3], [f64; 3]) {
+    ([0.5 * xi * (xi - 1.0), 1.0 - xi * xi, 0.5 * xi * (xi + 1.0)], [xi - 0.5, -2.0 * xi, xi + 0.5])
+}
+
+impl ElementGeometry {
+    /// Precompute the integration points of element `index` of `model`.
+    pub fn new(model: &BeamModel, index: usize) -> Self {
+        let nodes = model.elements[index].nodes;
+        let r0: [Vector3<f64>; 3] = nodes.map(|k| model.positions[k]);
+        let mid = model.crvs[nodes[1]];
+        let psi0: [Vector3<f64>; 3] = nodes.map(|k| crv_unwrap_near(&model.crvs[k], &mid));
+        let point = |&(xi, w): &(f64, f64)| {
+            let (n, dn_dxi) = shape(xi);
+            let dr_dxi: Vector3<f64> = (0..3).map(|i| r0[i] * dn_dxi[i]).sum();
+            let jac = dr_dxi.norm();
+            let dn = dn_dxi.map(|d| d / jac);
+            let psi: Vector3<f64> = (0..3).map(|i| psi0[i] * n[i]).sum();
+            let dpsi: Vector3<f64> = (0..3).map(|i| psi0[i] * dn[i]).sum();
+            let dr: Vector3<f64> = (0..3).map(|i| r0[i] * dn[i]).sum();
+            GaussPoint {
+                n,
+                dn,
+                weight: w * jac,
+                gamma0: crv_to_rotation(&psi).transpose() * dr,
+                kappa0: tangent(&psi) * dpsi,
+            }
+        };
+        Self {
+            stiffness_points: GAUSS2.iter().map(point).collect(),
+            mass_points: GAUSS3.iter().map(point).collect(),
+        }
+    }
+}
+
+/// Positions, CRVs and their first and second time derivatives at one node (generic).
+#[derive(Debug, Clone, Copy)]
+pub struct NodeKinematics<T: RealField + Copy> {
+    /// Position R in A (m).
+    pub pos: Vector3<T>,
+    /// CRV ψ (rad).
+    pub crv: Vector3<T>,
+    /// Ṙ (m/s), relative to A.
+    pub vel: Vector3<T>,
+    /// ψ̇ (rad/s).
+    pub crv_rate: Vector3<T>,
+    /// R̈ (m/s²).
+    pub acc: Vector3<T>,
+    /// ψ̈ (rad/s²).
+    pub crv_acc: Vector3<T>,
+}
+
+/// Motion of the body frame A, all in A components (generic).
+#[derive(Debug, Clone, Copy)]
+pub struct BodyKinematics<T: RealField + Copy> {
+    /// Angular velocity ω_A (rad/s).
+    pub omega: Vector3<T>,
+    /// Angular acceleration ω̇_A (rad/s²).
+    pub omega_dot: Vector3<T>,
+    /// Absolute acceleration of the origin of A (m/s²), `v̇_A + ω_A × v_A`.
+    pub origin_acc: Vector3<T>,
+}
+
+impl<T: RealField + Copy> BodyKinematics<T> {
+    /// A frame at rest.
+    pub fn at_rest() -> Self {
+        Self { omega: Vector3::zeros(), omega_dot: Vector3::zeros(), origin_acc: Vector3::zeros() }
+    }
+}
+
+/// Generalised forces of an element or a point: per node `[force (on R), moment (on ψ)]`
+/// residual components, and the resultant inertial force and moment on A (about its origin).
+#[derive(Debug, Clone, Copy)]
+pub struct Residual<T: RealField + Copy, const N: usize> {
+    /// Per node: the residual rows of R and of ψ.
+    pub nodal: [[Vector3<T>; 2]; N],
+    /// Residual of the translational body-frame equation (N, in A).
+    pub body_force: Vector3<T>,
+    /// Residual of the rotational body-frame equation (N m, in A, about A's origin).
+    pub body_moment: Vector3<T>,
+}
+
+impl<T: RealField + Copy, const N: usize> Residual<T, N> {
+    fn zero() -> Self {
+        Self {
+            nodal: [[Vector3::zeros(); 2]; N],
+            body_force: Vector3::zeros(),
+            body_moment: Vector3::zeros(),
+        }
+    }
+}
+
+/// Inertial force minus weight (in A) and moment about the reference point (in B) of a mass
+/// `mass` with offset `xi` and inertia `inertia` (about its centre), at a point with the given
+/// kinematics. Returns `(C f, m_s, C, T)`.
+#[allow(clippy::too_many_arguments)]
+fn point_inertia<T: RealField + Copy>(
+    pos: &Vector3<T>,
+    crv: &Vector3<T>,
+    vel: &Vector3<T>,
+    crv_rate: &Vector3<T>,
+    acc: &Vector3<T>,
+    crv_acc: &Vector3<T>,
+    body: &BodyKinematics<T>,
+    gravity_a: &Vector3<f64>,
+    mass: f64,
+    xi: &Vector3<f64>,
+    inertia: &Matrix3<f64>,
+) -> (Vector3<T>, Vector3<T>, Matrix3<T>, Matrix3<T>) {
+    let c = crv_to_rotation(crv);
+    let tm = tangent(crv);
+    let two: T = cst(2.0);
+    let w = &body.omega;
+    let a = body.origin_acc + body.omega_dot.cross(pos) + w.cross(&w.cross(pos)) + w.cross(vel) * two + acc;
+    let w_b = c.tr_mul(w);
+    let t_rate = tm * crv_rate;
+    let omega = w_b + t_rate;
+    let omega_dot = w_b.cross(&t_rate)
+        + c.tr_mul(&body.omega_dot)
+        + tangent_derivative(crv, crv_rate) * crv_rate
+        + tm * crv_acc;
+    let xi_t: Vector3<T> = xi.map(cst);
+    let g_t: Vector3<T> = gravity_a.map(cst);
+    let m: T = cst(mass);
+    let f = (c.tr_mul(&(a - g_t)) + omega_dot.cross(&xi_t) + omega.cross(&omega.cross(&xi_t))) * m;
+    let j: Matrix3<T> = inertia.map(cst);
+    let moment = xi_t.cross(&f) + j * omega_dot + omega.cross(&(j * omega));
+    (c * f, moment, c, tm)
+}
+
+/// Residual of one element (elastic + inertial − weight), see the module documentation.
+/// `near` is the real part of the middle node's CRV, used to unwrap the end nodes' CRVs
+/// onto the same branch before interpolation.
+pub fn element_residual<T: RealField + Copy>(
+    geometry: &ElementGeometry,
+    section: &Section,
+    nodes: &[NodeKinematics<T>; 3],
+    body: &BodyKinematics<T>,
+    gravity_a: &Vector3<f64>,
+    with_inertia: bool,
+) -> Residual<T, 3> {
+    let near = nodes[1].crv.map(real_part);
+    let crv: [Vector3<T>; 3] =
+        [crv_unwrap_near(&nodes[0].crv, &near), nodes[1].crv, crv_unwrap_near(&nodes[2].crv, &near)];
+    let mut out = Residual::<T, 3>::zero();
+    let stiffness = section.stiffness.map(cst::<T>);
+
+    for gp in &geometry.stiffness_points {
+        let w: T = cst(gp.weight);
+        let (mut psi, mut dpsi, mut dr) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
+        for i in 0..3 {
+            psi += crv[i] * cst::<T>(gp.n[i]);
+            dpsi += crv[i] * cst::<T>(gp.dn[i]);
+            dr += nodes[i].pos * cst::<T>(gp.dn[i]);
+        }
+        let c = crv_to_rotation(&psi);
+        let tm = tangent(&psi);
+        let ctr = c.tr_mul(&dr);
+        let gamma = ctr - gp.gamma0.map(cst::<T>);
+        let kappa = tm * dpsi - gp.kappa0.map(cst::<T>);
+        let strain = nalgebra::Vector6::new(gamma.x, gamma.y, gamma.z, kappa.x, kappa.y, kappa.z);
+        let stress = stiffness * strain;
+        let force = Vector3::new(stress[0], stress[1], stress[2]);
+        let moment = Vector3::new(stress[3], stress[4], stress[5]);
+        let c_force = c * force;
+        let t_moment = tm.tr_mul(&moment);
+        let rot_from_force = tm.tr_mul(&force.cross(&ctr)) + tangent_derivative(&psi, &dpsi).tr_mul(&moment);
+        for i in 0..3 {
+            let (ni, dni): (T, T) = (cst(gp.n[i]), cst(gp.dn[i]));
+            out.nodal[i][0] += c_force * (dni * w);
+            out.nodal[i][1] += (rot_from_force * ni + t_moment * dni) * w;
+        }
+    }
+
+    if with_inertia && section.mass_per_length > 0.0 {
+        for gp in &geometry.mass_points {
+            let w: T = cst(gp.weight);
+            let mut k = NodeKinematics {
+                pos: Vector3::zeros(),
+                crv: Vector3::zeros(),
+                vel: Vector3::zeros(),
+                crv_rate: Vector3::zeros(),
+                acc: Vector3::zeros(),
+                crv_acc: Vector3::zeros(),
+            };
+            for i in 0..3 {
+                let ni: T = cst(gp.n[i]);
+                k.pos += nodes[i].pos * ni;
+                k.crv += crv[i] * ni;
+                k.vel += nodes[i].vel * ni;
+                k.crv_rate += nodes[i].crv_rate * ni;
+                k.acc += nodes[i].acc * ni;
+                k.crv_acc += nodes[i].crv_acc * ni;
+            }
+            let (cf, moment, c, tm) = point_inertia(
+                &k.pos,
+                &k.crv,
+                &k.vel,
+                &k.crv_rate,
+                &k.acc,
+                &k.crv_acc,
+                body,
+                gravity_a,
+                section.mass_per_length,
+                &section.cg_offset,
+                &section.inertia,
+            );
+            let t_moment = tm.tr_mul(&moment);
+            for i in 0..3 {
+                let ni: T = cst(gp.n[i]);
+                out.nodal[i][0] += cf * (ni * w);
+                out.nodal[i][1] += t_moment * (ni * w);
+            }
+            out.body_force += cf * w;
+            out.body_moment += (k.pos.cross(&cf) + c * moment) * w;
+        }
+    }
+    out
+}
+
+/// Residual of a lumped mass at a node (inertial − weight).
+pub fn lumped_mass_residual<T: RealField + Copy>(
+    mass: f64,
+    offset: &Vector3<f64>,
+    inertia: &Matrix3<f64>,
+    node: &NodeKinematics<T>,
+    body: &BodyKinematics<T>,
+    gravity_a: &Vector3<f64>,
+) -> Residual<T, 1> {
+    let (cf, moment, c, tm) = point_inertia(
+        &node.pos,
+        &node.crv,
+        &node.vel,
+        &node.crv_rate,
+        &node.acc,
+        &node.crv_acc,
+        body,
+        gravity_a,
+        mass,
+        offset,
+        inertia,
+    );
+    Residual {
+        nodal: [[cf, tm.tr_mul(&moment)]],
+        body_force: cf,
+        body_moment: node.pos.cross(&cf) + c * moment,
+    }
+}
+
+/// Strain energy of an element (J), for energy balances (f64 only).
+pub fn element_strain_energy(
+    geometry: &ElementGeometry,
+    section: &Section,
+    pos: &[Vector3<f64>; 3],
+    crv: &[Vector3<f64>; 3],
+) -> f64 {
+    let near = crv[1];
+    let crv = [crv_unwrap_near(&crv[0], &near), crv[1], crv_unwrap_near(&crv[2], &near)];
+    geometry
+        .stiffness_points
+        .iter()
+        .map(|gp| {
+            let psi: Vector3<f64> = (0..3).map(|i| crv[i] * gp.n[i]).sum();
+            let dpsi: Vector3<f64> = (0..3).map(|i| crv[i] * gp.dn[i]).sum();
+            let dr: Vector3<f64> = (0..3).map(|i| pos[i] * gp.dn[i]).sum();
+            let gamma = crv_to_rotation(&psi).tr_mul(&dr) - gp.gamma0;
+            let kappa = tangent(&psi) * dpsi - gp.kappa0;
+            let e = nalgebra::Vector6::new(gamma.x, gamma.y, gamma.z, kappa.x, kappa.y, kappa.z);
+            0.5 * gp.weight * e.dot(&(section.stiffness * e))
+        })
+        .sum()
+}
+
+/// Absolute velocity (in A) and angular velocity (in B) of a section, and its kinetic energy
+/// per unit mass properties: returns the kinetic energy (J) of mass `mass` (with offset and
+/// inertia as in [`Section`]) at a point moving with the given kinematics.
+#[allow(clippy::too_many_arguments)]
+pub fn point_kinetic_energy(
+    pos: &Vector3<f64>,
+    crv: &Vector3<f64>,
+    vel: &Vector3<f64>,
+    crv_rate: &Vector3<f64>,
+    v_a: &Vector3<f64>,
+    omega_a: &Vector3<f64>,
+    mass: f64,
+    xi: &Vector3<f64>,
+    inertia: &Matrix3<f64>,
+) -> f64 {
+    let c = crv_to_rotation(crv);
+    let v_b = c.tr_mul(&(v_a + omega_a.cross(pos) + vel));
+    let omega = c.tr_mul(omega_a) + tangent(crv) * crv_rate;
+    let v_cg = v_b + omega.cross(xi);
+    0.5 * mass * v_cg.norm_squared() + 0.5 * omega.dot(&(inertia * omega))
+}

@@ -1,0 +1,111 @@
+//! Verification of the geometrically-exact beam against the references in
+//! `../shared/REFERENCES.md` ("Beam (geometrically exact)").
+
+use flexwing::beam::{BeamModel, LoadFrame, NewtonSettings, NodalLoad, Section, SolveStatus, solve_static};
+use nalgebra::Vector3;
+
+fn cantilever(length: f64, elements: usize, section: Section) -> BeamModel {
+    let mut m = BeamModel::straight(
+        Vector3::zeros(),
+        Vector3::new(length, 0.0, 0.0),
+        elements,
+        section,
+        Vector3::y(),
+    )
+    .expect("valid beam");
+    m.clamped = vec![0];
+    m
+}
+
+fn uniform(ea: f64, ga: f64, gj: f64, ei: f64) -> Section {
+    Section::uniform(ea, ga, gj, ei, ei, 1.0, 0.1, Vector3::zeros())
+}
+
+fn tip_load(model: &BeamModel, force: Vector3<f64>, moment: Vector3<f64>) -> Vec<NodalLoad> {
+    vec![NodalLoad { node: model.node_count() - 1, force, moment, frame: LoadFrame::Body }]
+}
+
+/// REFERENCES.md: "Euler–Bernoulli cantilever, tip load P: δ = P L³ / (3 EI); tip rotation P L² / (2 EI)."
+#[test]
+fn euler_bernoulli_tip_load() {
+    let (l, ei, p) = (10.0, 1e6, 1.0);
+    let model = cantilever(l, 10, uniform(1e12, 1e12, 1e6, ei));
+    let loads = tip_load(&model, Vector3::new(0.0, 0.0, p), Vector3::zeros());
+    let sol = solve_static(&model, &loads, &NewtonSettings::default(), None).unwrap();
+    assert_eq!(sol.status, SolveStatus::Converged);
+    let tip = model.node_count() - 1;
+    let w = sol.state.position(tip).z;
+    let theta = -sol.state.crv(tip).y;
+    let (w_ref, th_ref) = (p * l.powi(3) / (3.0 * ei), p * l * l / (2.0 * ei));
+    let (ew, et) = ((w - w_ref).abs() / w_ref, (theta - th_ref).abs() / th_ref);
+    println!("EB tip load: deflection error {ew:.2e}, rotation error {et:.2e}");
+    assert!(ew < 5e-3 && et < 5e-3, "w = {w}, θ = {theta}");
+}
+
+/// REFERENCES.md: "Tip moment M = 2π EI / L rolls a straight cantilever into a full circle:
+/// the tip returns to the root (tip displacement −L along the beam, 0 transverse)."
+#[test]
+fn tip_moment_rolls_a_full_circle() {
+    let (l, ei) = (10.0, 1e4);
+    let model = cantilever(l, 20, uniform(1e10, 1e10, 1e4, ei));
+    let m = 2.0 * std::f64::consts::PI * ei / l;
+    let loads = tip_load(&model, Vector3::zeros(), Vector3::new(0.0, -m, 0.0));
+    let settings = NewtonSettings { load_steps: 8, ..NewtonSettings::default() };
+    let sol = solve_static(&model, &loads, &settings, None).unwrap();
+    assert_eq!(sol.status, SolveStatus::Converged, "{:?}", sol.message);
+    let tip = sol.state.position(model.node_count() - 1);
+    let gap = tip.norm() / l;
+    println!("circle: tip at {tip:?}, distance from root {gap:.2e} L ({} iterations)", sol.iterations);
+    assert!(gap < 5e-3);
+}
+
+/// Mattiasson elastica, REFERENCES.md: "k = P L² / EI → v/L (transverse), (L−x)/L
+/// (shortening), tip angle (rad)".
+#[test]
+fn mattiasson_elastica() {
+    let cases = [
+        (1.0, 0.30172, 0.05643, 0.46135),
+        (2.0, 0.49346, 0.16064, 0.78175),
+        (3.0, 0.60325, 0.25442, 0.98602),
+        (5.0, 0.71379, 0.38763, 1.21537),
+        (10.0, 0.81061, 0.55500, 1.43029),
+    ];
+    let (l, ei) = (1.0, 1.0);
+    let model = cantilever(l, 16, uniform(1e8, 1e8, 1.0, ei));
+    let settings = NewtonSettings { load_steps: 10, ..NewtonSettings::default() };
+    for (k, v_ref, u_ref, th_ref) in cases {
+        let loads = tip_load(&model, Vector3::new(0.0, 0.0, k * ei / (l * l)), Vector3::zeros());
+        let sol = solve_static(&model, &loads, &settings, None).unwrap();
+        assert_eq!(sol.status, SolveStatus::Converged);
+        let tip = model.node_count() - 1;
+        let p = sol.state.position(tip);
+        let (v, u, th) = (p.z / l, (l - p.x) / l, sol.state.crv(tip).norm());
+        let errs = [(v - v_ref).abs() / v_ref, (u - u_ref).abs() / u_ref, (th - th_ref).abs() / th_ref];
+        println!(
+            "Mattiasson k = {k}: v/L {v:.5} ({:.1e}), shortening {u:.5} ({:.1e}), angle {th:.5} ({:.1e})",
+            errs[0], errs[1], errs[2]
+        );
+        assert!(errs.iter().all(|&e| e < 5e-3), "k = {k}: {errs:?}");
+    }
+}
+
+/// REFERENCES.md: "Geradin & Cardona cantilever: L = 5 m, EA 4.8e8, GA 3.231e8, GJ 1e6,
+/// EI 9.346e6, 600 kN dead tip load → tip vertical −2.159 m, shortening 0.596 m, tip rotation
+/// 0.672 rad (20 elements, 10 load steps)."
+#[test]
+fn geradin_cardona_cantilever() {
+    let model = cantilever(5.0, 20, uniform(4.8e8, 3.231e8, 1e6, 9.346e6));
+    let loads = tip_load(&model, Vector3::new(0.0, 0.0, -6e5), Vector3::zeros());
+    let settings = NewtonSettings { load_steps: 10, ..NewtonSettings::default() };
+    let sol = solve_static(&model, &loads, &settings, None).unwrap();
+    assert_eq!(sol.status, SolveStatus::Converged);
+    let tip = model.node_count() - 1;
+    let p = sol.state.position(tip);
+    let (w, u, th) = (p.z, 5.0 - p.x, sol.state.crv(tip).norm());
+    let errs = [(w + 2.159).abs() / 2.159, (u - 0.596).abs() / 0.596, (th - 0.672).abs() / 0.672];
+    println!(
+        "Geradin-Cardona: w {w:.4} u {u:.4} θ {th:.4}, errors {:.1e} {:.1e} {:.1e}",
+        errs[0], errs[1], errs[2]
+    );
+    assert!(errs.iter().all(|&e| e < 5e-3), "{errs:?}");
+}
