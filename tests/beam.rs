@@ -109,3 +109,59 @@ fn geradin_cardona_cantilever() {
     );
     assert!(errs.iter().all(|&e| e < 5e-3), "{errs:?}");
 }
+
+/// Patil HALE semi-wing as a uniform cantilever, REFERENCES.md: "computed: flap 2.2428,
+/// 14.0555, 39.3559 rad/s; torsion 31.0456 rad/s; chord (EI 5e6) 35.4622 rad/s" (16 elements).
+#[test]
+fn hale_cantilever_frequencies() {
+    let section = Section::uniform(1e10, 1e10, 1e4, 2e4, 5e6, 0.75, 0.1, Vector3::zeros());
+    let model = cantilever(16.0, 16, section);
+    let state = flexwing::beam::BeamState::reference(&model);
+    let sol = flexwing::beam::solve_modal(&model, &state, 8).unwrap();
+    let w: Vec<f64> = sol.modes.iter().map(|m| m.omega_rad_s).collect();
+    println!("HALE cantilever ω (rad/s): {w:.4?}");
+    // Identify modes by their dominant motion: flap (z), torsion (ψx), chord (y).
+    let dominant = |shape: &[f64]| {
+        let mut acc = [0.0; 6];
+        for n in 0..shape.len() / 6 {
+            for c in 0..6 {
+                acc[c] += shape[6 * n + c] * shape[6 * n + c];
+            }
+        }
+        // Compare translations against rotations scaled by the semi-chord.
+        let scores = [acc[2], acc[3] * 0.25, acc[1]];
+        (0..3).max_by(|&a, &b| scores[a].total_cmp(&scores[b])).unwrap()
+    };
+    let pick = |kind: usize, nth: usize| {
+        sol.modes.iter().filter(|m| dominant(&m.shape) == kind).nth(nth).map(|m| m.omega_rad_s).unwrap()
+    };
+    let checks = [
+        ("flap 1", pick(0, 0), 2.2428),
+        ("flap 2", pick(0, 1), 14.0555),
+        ("flap 3", pick(0, 2), 39.3559),
+        ("torsion 1", pick(1, 0), 31.0456),
+        ("chord 1", pick(2, 0), 35.4622),
+    ];
+    for (name, w, w_ref) in checks {
+        let err = (w - w_ref).abs() / w_ref;
+        println!("{name}: {w:.4} rad/s vs {w_ref} ({err:.1e})");
+        assert!(err < 1e-2, "{name}: {w} vs {w_ref}");
+    }
+}
+
+/// A free-free beam has six rigid-body modes (reported as zero) and its first elastic mode
+/// at ω = 4.730041² √(EI / (m L⁴)) (free-free Euler–Bernoulli, β L = 4.730041).
+#[test]
+fn free_free_beam_has_six_rigid_modes() {
+    let (l, ei, m) = (10.0, 1e4, 1.0);
+    let section = Section::uniform(1e9, 1e9, 1e4, ei, ei * 10.0, m, 1e-3, Vector3::zeros());
+    let model = BeamModel::straight(Vector3::zeros(), Vector3::new(l, 0.0, 0.0), 16, section, Vector3::y()).unwrap();
+    let state = flexwing::beam::BeamState::reference(&model);
+    let sol = flexwing::beam::solve_modal(&model, &state, 7).unwrap();
+    let w: Vec<f64> = sol.modes.iter().map(|m| m.omega_rad_s).collect();
+    assert!(w[..6].iter().all(|&x| x == 0.0), "{w:?}");
+    let w_ref = 4.730041_f64.powi(2) * (ei / (m * l.powi(4))).sqrt();
+    let err = (w[6] - w_ref).abs() / w_ref;
+    println!("free-free first elastic mode {:.4} vs {w_ref:.4} ({err:.1e})", w[6]);
+    assert!(err < 1e-2);
+}

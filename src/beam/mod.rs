@@ -12,11 +12,13 @@
 pub mod assembly;
 pub mod element;
 pub mod loads;
+pub mod modal;
 pub mod model;
 pub mod state;
 pub mod statics;
 
 pub use loads::{LoadFrame, NodalLoad, StaticLoads};
+pub use modal::{ModalReference, ModalSettings, ModalSolution, solve_modal};
 pub use model::{BeamModel, BodyDofs, LumpedMass, Section, TranslationAxis};
 pub use state::{BeamState, BodyState};
 pub use statics::{NewtonSettings, SolveStatus, StaticSolution, solve_static};

@@ -6,6 +6,9 @@ use nalgebra::{Matrix3, Matrix6, Vector3};
 use super::BeamError;
 use crate::math::rotation::{crv_to_rotation, rotation_to_crv};
 
+/// Flap-rotation inertia of a thin section relative to its torsional inertia.
+pub const FLAP_ROTARY_INERTIA_FRACTION: f64 = 1e-3;
+
 /// Cross-section properties, all in the local beam frame B (x along the beam axis,
 /// y chordwise towards the leading edge, z normal, up).
 #[derive(Debug, Clone, PartialEq)]
@@ -26,8 +29,10 @@ impl Section {
     ///
     /// `ea` (N), `ga` (N, both shear directions), `gj`, `ei_flap` (about B y), `ei_chord`
     /// (about B z) (N m²), `mass` (kg/m), `inertia_torsion` (kg m, about the beam axis).
-    /// The bending rotary inertias are taken as half of the torsional one each (a thin
-    /// section whose polar inertia is the sum of the two), as in SHARPy's HALE models.
+    /// The rotary inertias are those of a thin section whose mass lies along the chord: about
+    /// the normal (chordwise bending rotation) it equals the torsional inertia; about the chord
+    /// (flap bending rotation) it is taken as 10⁻³ of it, negligible but keeping the mass
+    /// matrix regular.
     #[allow(clippy::too_many_arguments)]
     pub fn uniform(
         ea: f64,
@@ -45,8 +50,8 @@ impl Section {
             cg_offset,
             inertia: Matrix3::from_diagonal(&Vector3::new(
                 inertia_torsion,
-                0.5 * inertia_torsion,
-                0.5 * inertia_torsion,
+                FLAP_ROTARY_INERTIA_FRACTION * inertia_torsion,
+                inertia_torsion,
             )),
         }
     }
