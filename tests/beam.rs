@@ -155,7 +155,8 @@ fn hale_cantilever_frequencies() {
 fn free_free_beam_has_six_rigid_modes() {
     let (l, ei, m) = (10.0, 1e4, 1.0);
     let section = Section::uniform(1e9, 1e9, 1e4, ei, ei * 10.0, m, 1e-3, Vector3::zeros());
-    let model = BeamModel::straight(Vector3::zeros(), Vector3::new(l, 0.0, 0.0), 16, section, Vector3::y()).unwrap();
+    let model =
+        BeamModel::straight(Vector3::zeros(), Vector3::new(l, 0.0, 0.0), 16, section, Vector3::y()).unwrap();
     let state = flexwing::beam::BeamState::reference(&model);
     let sol = flexwing::beam::solve_modal(&model, &state, 7).unwrap();
     let w: Vec<f64> = sol.modes.iter().map(|m| m.omega_rad_s).collect();
@@ -164,4 +165,132 @@ fn free_free_beam_has_six_rigid_modes() {
     let err = (w[6] - w_ref).abs() / w_ref;
     println!("free-free first elastic mode {:.4} vs {w_ref:.4} ({err:.1e})", w[6]);
     assert!(err < 1e-2);
+}
+
+/// FD check of the exact (dual-number) Jacobians: tangent stiffness ∂r/∂q, gyroscopic
+/// [∂r/∂q̇, ∂r/∂χ] and mass [∂r/∂q̈, ∂r/∂χ̇] matrices, on a deformed, moving, free-flying
+/// beam with centre-of-mass offset, gravity, a lumped mass and follower and dead loads.
+#[test]
+fn jacobians_match_finite_differences() {
+    use flexwing::beam::assembly::{Assembler, AssemblyInputs, Seeds};
+    use flexwing::beam::element::BodyKinematics;
+    use flexwing::beam::{BodyDofs, LumpedMass};
+    use nalgebra::Matrix3;
+
+    let section = Section::uniform(1e6, 5e5, 2e3, 3e3, 4e4, 1.3, 0.2, Vector3::new(0.0, 0.1, 0.02));
+    let mut model = BeamModel::straight(
+        Vector3::zeros(),
+        Vector3::new(3.0, 0.5, 0.2),
+        3,
+        section,
+        Vector3::new(0.0, 1.0, 0.3),
+    )
+    .unwrap();
+    model.clamped = vec![0];
+    model.body = BodyDofs::Free {
+        translations: vec![
+            flexwing::beam::TranslationAxis::Global(Vector3::x()),
+            flexwing::beam::TranslationAxis::Body(Vector3::new(0.0, 0.6, 0.8)),
+        ],
+        rotations: vec![Vector3::x(), Vector3::y(), Vector3::z()],
+    };
+    model.gravity = Vector3::new(0.0, 0.0, -9.81);
+    model.lumped_masses.push(LumpedMass {
+        node: 4,
+        mass: 2.0,
+        offset: Vector3::new(0.05, -0.1, 0.0),
+        inertia: Matrix3::from_diagonal(&Vector3::new(0.3, 0.1, 0.2)),
+    });
+    let mut state = flexwing::beam::BeamState::reference(&model);
+    for (i, v) in state.q.iter_mut().enumerate().skip(6) {
+        *v += 0.05 * ((i as f64) * 1.7).sin();
+    }
+    for (i, v) in state.qd.iter_mut().enumerate().skip(6) {
+        *v = 0.3 * ((i as f64) * 0.9).cos();
+    }
+    for (i, v) in state.qdd.iter_mut().enumerate().skip(6) {
+        *v = 0.7 * ((i as f64) * 2.3).sin();
+    }
+    state.body.chi = vec![0.4, -0.2, 0.3, -0.5, 0.2];
+    state.body.chi_dot = vec![0.1, 0.5, -0.3, 0.2, 0.4];
+    state.body.attitude = flexwing::math::rotation::Quaternion::from_crv(&Vector3::new(0.2, -0.1, 0.3));
+    let loads = vec![
+        NodalLoad {
+            node: 6,
+            force: Vector3::new(1.0, -2.0, 3.0),
+            moment: Vector3::new(0.5, 0.2, -0.4),
+            frame: LoadFrame::Follower,
+        },
+        NodalLoad {
+            node: 3,
+            force: Vector3::new(0.0, 1.0, 2.0),
+            moment: Vector3::new(-0.3, 0.0, 0.6),
+            frame: LoadFrame::Global,
+        },
+    ];
+    let inputs = AssemblyInputs {
+        loads: &loads,
+        gravity_factor: 1.0,
+        prescribed_body: BodyKinematics::at_rest(),
+        inertia: true,
+    };
+    let mut asm = Assembler::new(&model).unwrap();
+    let residual_at = |s: &flexwing::beam::BeamState| {
+        let mut a = Assembler::new(&model).unwrap();
+        a.assemble(&model, s, &inputs, None).unwrap();
+        a.residual.clone()
+    };
+    let n = asm.size();
+    let ns = asm.dofs.structural;
+    let free: Vec<(usize, usize)> = asm
+        .dofs
+        .node
+        .iter()
+        .enumerate()
+        .filter_map(|(node, g)| g.map(|g| (node, g)))
+        .flat_map(|(node, g)| (0..6).map(move |c| (6 * node + c, g + c)))
+        .collect();
+    type Field = fn(&mut flexwing::beam::BeamState) -> &mut Vec<f64>;
+    let cases: [(&str, Seeds, Field, Field); 3] = [
+        ("stiffness", Seeds::STIFFNESS, |s| &mut s.q, |s| &mut s.body.chi),
+        ("gyroscopic", Seeds::GYROSCOPIC, |s| &mut s.qd, |s| &mut s.body.chi),
+        ("mass", Seeds::MASS, |s| &mut s.qdd, |s| &mut s.body.chi_dot),
+    ];
+    for (name, seeds, nodal_field, body_field) in cases {
+        asm.assemble(&model, &state, &inputs, Some(seeds)).unwrap();
+        let exact = asm.dense_jacobian();
+        let mut fd = nalgebra::DMatrix::<f64>::zeros(n, n);
+        // The residual is quadratic in the rates and linear in the accelerations, where central
+        // differences are exact for any step: larger steps there only reduce the round-off of
+        // the (large) elastic forces.
+        let h = match name {
+            "stiffness" => 1e-6,
+            "gyroscopic" => 1e-3,
+            _ => 1e-2,
+        };
+        for &(slot, col) in &free {
+            let (mut sp, mut sm) = (state.clone(), state.clone());
+            nodal_field(&mut sp)[slot] += h;
+            nodal_field(&mut sm)[slot] -= h;
+            let d = (nalgebra::DVector::from(residual_at(&sp)) - nalgebra::DVector::from(residual_at(&sm)))
+                / (2.0 * h);
+            fd.set_column(col, &d);
+        }
+        let body_is_stiff = name == "stiffness";
+        for k in 0..n - ns {
+            if body_is_stiff {
+                continue; // no position-like body coordinates: those columns are zero
+            }
+            let (mut sp, mut sm) = (state.clone(), state.clone());
+            body_field(&mut sp)[k] += h;
+            body_field(&mut sm)[k] -= h;
+            let d = (nalgebra::DVector::from(residual_at(&sp)) - nalgebra::DVector::from(residual_at(&sm)))
+                / (2.0 * h);
+            fd.set_column(ns + k, &d);
+        }
+        let scale = exact.amax();
+        let err = (&exact - &fd).amax() / scale;
+        println!("{name} matrix: max |exact − FD| / max |exact| = {err:.2e}");
+        assert!(err < 1e-6, "{name}: {err}");
+    }
 }

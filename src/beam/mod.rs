@@ -10,13 +10,16 @@
 //! - [`dynamics`]: Newmark-β time marching with prescribed or free motion of A.
 
 pub mod assembly;
+pub mod dynamics;
 pub mod element;
+pub mod energy;
 pub mod loads;
 pub mod modal;
 pub mod model;
 pub mod state;
 pub mod statics;
 
+pub use dynamics::{Newmark, NewmarkSettings, StepInputs, StepReport};
 pub use loads::{LoadFrame, NodalLoad, StaticLoads};
 pub use modal::{ModalReference, ModalSettings, ModalSolution, solve_modal};
 pub use model::{BeamModel, BodyDofs, LumpedMass, Section, TranslationAxis};

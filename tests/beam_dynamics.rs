@@ -1,0 +1,198 @@
+//! Verification of the nonlinear beam dynamics (Newmark-β, moving frame A, quaternions).
+//! References: REFERENCES.md "Beam (geometrically exact)" for the modal frequencies, and
+//! conservation laws and rigid-body mechanics for the rest.
+
+use flexwing::beam::element::BodyKinematics;
+use flexwing::beam::energy::{energies, momenta};
+use flexwing::beam::{
+    BeamModel, BeamState, BodyDofs, LoadFrame, Newmark, NewmarkSettings, NodalLoad, Section, SolveStatus,
+    StepInputs, solve_modal,
+};
+use nalgebra::Vector3;
+
+fn at_rest_inputs(loads: &[NodalLoad]) -> StepInputs<'_> {
+    StepInputs { loads, prescribed_body: BodyKinematics::at_rest() }
+}
+
+/// A uniform cantilever (L = 10 m, EI = 1e4 N m², m = 1 kg/m), 8 elements, released with
+/// its first mode shape as initial velocity. Returns the tip z history, total energies and
+/// the modal period.
+fn cantilever_free_vibration(
+    amplitude: f64,
+    periods: f64,
+    steps_per_period: usize,
+) -> (Vec<(f64, f64)>, Vec<f64>, f64) {
+    // EA/EI = 100 (slenderness L/r = 100): the trapezoidal rule (d = 0) is stable on this
+    // strongly nonlinear case; with EA/EI ≥ 1000 the undamped axial modes (ω dt ≫ 1) grow
+    // by nonlinear coupling until Newton fails, the known energy instability of the
+    // trapezoidal rule (Simo & Tarnow 1992) — production runs use d > 0.
+    let section = Section::uniform(1e6, 1e6, 1e4, 1e4, 1e5, 1.0, 0.01, Vector3::zeros());
+    let mut model =
+        BeamModel::straight(Vector3::zeros(), Vector3::new(10.0, 0.0, 0.0), 8, section, Vector3::y())
+            .unwrap();
+    model.clamped = vec![0];
+    let mut state = BeamState::reference(&model);
+    let modes = solve_modal(&model, &state, 1).unwrap();
+    let mode = &modes.modes[0];
+    let period = 1.0 / mode.frequency_hz;
+    let tip = model.node_count() - 1;
+    let scale = amplitude * mode.omega_rad_s / mode.shape[6 * tip + 2].abs();
+    for (v, s) in state.qd.iter_mut().zip(&mode.shape) {
+        *v = s * scale;
+    }
+    let settings = NewmarkSettings { damping: 0.0, ..NewmarkSettings::default() };
+    let mut newmark = Newmark::new(&model, settings).unwrap();
+    newmark.initialise(&model, &mut state, &at_rest_inputs(&[])).unwrap();
+    let dt = period / steps_per_period as f64;
+    let steps = (periods * steps_per_period as f64).round() as usize;
+    let (mut tip_history, mut energy) =
+        (vec![(0.0, state.position(tip).z)], vec![energies(&model, &state).total()]);
+    for k in 1..=steps {
+        let report = newmark.step(&model, &mut state, dt, &at_rest_inputs(&[])).unwrap();
+        assert_eq!(report.status, SolveStatus::Converged, "step {k}");
+        tip_history.push((k as f64 * dt, state.position(tip).z));
+        energy.push(energies(&model, &state).total());
+    }
+    (tip_history, energy, period)
+}
+
+/// Times of upward zero crossings, linearly interpolated.
+fn upward_crossings(history: &[(f64, f64)]) -> Vec<f64> {
+    history
+        .windows(2)
+        .filter(|w| w[0].1 < 0.0 && w[1].1 >= 0.0)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (-w[0].1) / (w[1].1 - w[0].1))
+        .collect()
+}
+
+/// Undamped free vibration: the period equals the modal one (≤ 1 %).
+#[test]
+fn free_vibration_period_matches_modal_period() {
+    let (history, _, period) = cantilever_free_vibration(0.01, 6.25, 100);
+    let crossings = upward_crossings(&history);
+    assert!(crossings.len() >= 5);
+    let measured = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+    let err = (measured - period).abs() / period;
+    println!("free vibration: period {measured:.5} s vs modal {period:.5} s ({err:.1e})");
+    assert!(err < 1e-2);
+}
+
+/// With d = 0 the total energy of a large-amplitude (tip amplitude 20 % of L, nonlinear)
+/// free vibration drifts by less than 1 % over 20 periods.
+#[test]
+fn energy_is_conserved_without_numerical_damping() {
+    let (_, energy, _) = cantilever_free_vibration(2.0, 20.0, 60);
+    let e0 = energy[0];
+    let drift = energy.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / e0;
+    println!("energy: E0 = {e0:.4} J, max relative drift over 20 periods {drift:.2e}");
+    assert!(drift < 1e-2);
+}
+
+/// A very stiff beam hinged at its root about z_A under a tip force fixed in A (so always
+/// perpendicular to it) follows I φ̈ = M: φ = ½ (F L / I) t², I = m L³ / 3 + J_zz L.
+#[test]
+fn stiff_hinged_beam_follows_rigid_body_rotation() {
+    let (l, m, jzz, f) = (4.0, 2.0, 0.05, 3.0);
+    let section = Section::uniform(1e11, 1e11, 1e10, 1e10, 1e10, m, jzz, Vector3::zeros());
+    let mut model =
+        BeamModel::straight(Vector3::zeros(), Vector3::new(l, 0.0, 0.0), 4, section, Vector3::y()).unwrap();
+    model.clamped = vec![0];
+    model.body = BodyDofs::hinge(Vector3::z());
+    let loads = [NodalLoad {
+        node: model.node_count() - 1,
+        force: Vector3::new(0.0, f, 0.0),
+        moment: Vector3::zeros(),
+        frame: LoadFrame::Body,
+    }];
+    let mut state = BeamState::reference(&model);
+    let mut newmark = Newmark::new(&model, NewmarkSettings { damping: 0.0, ..Default::default() }).unwrap();
+    newmark.initialise(&model, &mut state, &at_rest_inputs(&loads)).unwrap();
+    let inertia = m * l.powi(3) / 3.0 + jzz * l;
+    let (dt, steps) = (0.01, 200);
+    let mut worst: f64 = 0.0;
+    for k in 1..=steps {
+        let r = newmark.step(&model, &mut state, dt, &at_rest_inputs(&loads)).unwrap();
+        assert_eq!(r.status, SolveStatus::Converged);
+        let t = k as f64 * dt;
+        let phi = state.body.attitude.to_crv().z;
+        let expected = 0.5 * f * l / inertia * t * t;
+        if t >= 0.5 {
+            worst = worst.max((phi - expected).abs() / expected);
+        }
+    }
+    println!(
+        "hinged rigid rotation: final roll {:.4} rad, worst relative error after 0.5 s {worst:.2e}",
+        state.body.attitude.to_crv().z
+    );
+    assert!(worst < 1e-2);
+}
+
+/// A free-floating vibrating beam (no gravity, d = 0), spinning and with a centre-of-mass
+/// offset when `spin`, otherwise translating and bending symmetrically (A does not rotate):
+/// returns the maximum relative drift of the linear and angular momentum over 2 s.
+fn free_floating_drift(dt: f64, spin: bool) -> (f64, f64) {
+    // Slenderness L/r = 30 (EA/EI = 25): see the note on stiff axial modes above.
+    let offset = if spin { Vector3::new(0.0, 0.05, 0.0) } else { Vector3::zeros() };
+    let section = Section::uniform(5e4, 5e4, 2e3, 2e3, 2e4, 1.5, 0.05, offset);
+    let mut model = BeamModel::straight(
+        Vector3::new(-3.0, 0.0, 0.0),
+        Vector3::new(3.0, 0.0, 0.0),
+        6,
+        section,
+        Vector3::y(),
+    )
+    .unwrap();
+    let mid = model.node_count() / 2;
+    model.clamped = vec![mid];
+    model.body = BodyDofs::free_flying();
+    let mut state = BeamState::reference(&model);
+    // v_A in G, then ω_A in A.
+    state.body.chi =
+        if spin { vec![1.0, 0.5, -0.2, 0.3, -0.2, 0.8] } else { vec![1.0, 0.5, -0.2, 0.0, 0.0, 0.0] };
+    for n in 0..model.node_count() {
+        let x = state.position(n).x;
+        if n != mid {
+            state.qd[6 * n + 2] = 0.4 * (x / 3.0).powi(2);
+            if spin {
+                state.qd[6 * n + 1] = -0.1 * x / 3.0;
+            }
+        }
+    }
+    let mut newmark = Newmark::new(&model, NewmarkSettings { damping: 0.0, ..Default::default() }).unwrap();
+    newmark.initialise(&model, &mut state, &at_rest_inputs(&[])).unwrap();
+    let p0 = momenta(&model, &state);
+    let (mut dp, mut dh): (f64, f64) = (0.0, 0.0);
+    let steps = (2.0 / dt).round() as usize;
+    for _ in 0..steps {
+        let r = newmark.step(&model, &mut state, dt, &at_rest_inputs(&[])).unwrap();
+        assert_eq!(r.status, SolveStatus::Converged);
+        let p = momenta(&model, &state);
+        dp = dp.max((p.linear - p0.linear).norm() / p0.linear.norm());
+        dh = dh.max((p.angular - p0.angular).norm() / p0.angular.norm());
+    }
+    (dp, dh)
+}
+
+/// Without rotation of A, the linear momentum of a free-floating vibrating beam is conserved
+/// to round-off (the trapezoidal rule integrates the accelerations whose resultant vanishes).
+/// When A rotates, the momenta are conserved to O(dt²) only (next test): the body velocities
+/// are integrated in A's components, not in G's.
+#[test]
+fn free_floating_translation_conserves_linear_momentum_to_round_off() {
+    let (dp, _) = free_floating_drift(0.01, false);
+    println!("free floating, no spin: linear momentum drift {dp:.2e}");
+    assert!(dp < 1e-11);
+}
+
+/// A free-floating spinning beam conserves angular momentum to ≤ 1e-4 relative, and the
+/// drift of both momenta falls with the time step.
+#[test]
+fn free_floating_spinning_beam_conserves_momenta() {
+    let (dp1, dh1) = free_floating_drift(0.01, true);
+    let (dp2, dh2) = free_floating_drift(0.005, true);
+    println!(
+        "free floating, spinning: dt 0.01 → linear {dp1:.2e}, angular {dh1:.2e}; dt 0.005 → linear {dp2:.2e}, angular {dh2:.2e}"
+    );
+    assert!(dh1 < 1e-4 && dh2 < 1e-4);
+    assert!(dh2 < dh1 && dp2 < dp1);
+}
