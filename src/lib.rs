@@ -13,6 +13,7 @@ pub mod beam;
 pub mod bench;
 pub mod cli;
 pub mod math;
+pub mod wing;
 
 /// Library-level error for the glue code (benchmarks, CLI dispatch).
 #[derive(Debug, thiserror::Error)]

@@ -294,3 +294,19 @@ fn jacobians_match_finite_differences() {
         assert!(err < 1e-6, "{name}: {err}");
     }
 }
+
+/// Weight as a distributed load: a cantilever under its own weight, w = q L⁴ / (8 EI) with
+/// q = m g (Euler–Bernoulli; small deflection).
+#[test]
+fn cantilever_under_its_own_weight() {
+    let (l, ei, m) = (10.0, 1e7, 2.0);
+    let mut model = cantilever(l, 10, Section::uniform(1e12, 1e12, 1e6, ei, ei, m, 0.1, Vector3::zeros()));
+    model.gravity = Vector3::new(0.0, 0.0, -9.81);
+    let sol = solve_static(&model, &[], &NewtonSettings::default(), None).unwrap();
+    assert_eq!(sol.status, SolveStatus::Converged);
+    let w = sol.state.position(model.node_count() - 1).z;
+    let w_ref = -m * 9.81 * l.powi(4) / (8.0 * ei);
+    let err = (w - w_ref).abs() / w_ref.abs();
+    println!("own weight: tip {w:.6e} vs {w_ref:.6e} ({err:.1e})");
+    assert!(err < 5e-3);
+}

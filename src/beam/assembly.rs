@@ -6,10 +6,7 @@
 //! mass and gyroscopic matrices alone. Each element is evaluated once with dual numbers
 //! whose derivative parts carry those coefficients, so every Jacobian is exact.
 
-use faer::Mat;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{Pair, SparseColMat, SymbolicSparseColMat};
+use faer::sparse::Pair;
 use nalgebra::{Matrix3, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
 
@@ -21,6 +18,7 @@ use super::loads::{LoadFrame, NodalLoad};
 use super::model::{BeamModel, BodyDofs};
 use super::state::{BeamState, translation_direction};
 use crate::math::rotation::{crv_to_rotation, tangent};
+use crate::math::sparse_lu::SparseLu;
 
 /// Local unknowns of one element: 3 nodes × 6, plus up to 6 rigid-body coordinates.
 pub const LOCAL_DOFS: usize = 24;
@@ -119,9 +117,8 @@ pub struct Assembler {
     /// Residual, one entry per unknown.
     pub residual: Vec<f64>,
     values: Vec<f64>,
-    symbolic: SymbolicSparseColMat<usize>,
-    argsort: faer::sparse::Argsort<usize>,
-    symbolic_lu: SymbolicLu<usize>,
+    lu: SparseLu,
+    solution: Vec<f64>,
 }
 
 /// The value of `x` with the derivative `coef` in local slot `slot`.
@@ -151,19 +148,8 @@ impl Assembler {
         let geometry = (0..model.elements.len()).map(|e| ElementGeometry::new(model, e)).collect();
         let pattern = Self::pattern(model, &dofs);
         let n = dofs.total();
-        let (symbolic, argsort) = SymbolicSparseColMat::try_new_from_indices(n, n, &pattern)
-            .map_err(|e| BeamError::Numerical(format!("sparsity pattern: {e:?}")))?;
-        let symbolic_lu = SymbolicLu::try_new(symbolic.as_ref())
-            .map_err(|e| BeamError::Numerical(format!("symbolic LU: {e:?}")))?;
-        Ok(Self {
-            residual: vec![0.0; n],
-            values: vec![0.0; pattern.len()],
-            dofs,
-            geometry,
-            symbolic,
-            argsort,
-            symbolic_lu,
-        })
+        let lu = SparseLu::new(n, &pattern).map_err(|e| BeamError::Numerical(e.to_string()))?;
+        Ok(Self { residual: vec![0.0; n], values: vec![0.0; pattern.len()], dofs, geometry, lu, solution: vec![0.0; n] })
     }
 
     /// Local unknown slots of a group of nodes: `(local slot, global unknown)`.
@@ -338,29 +324,23 @@ impl Assembler {
     }
 
     /// Solve `J x = −r` with the last assembled Jacobian; returns x.
-    pub fn solve(&self) -> Result<Vec<f64>, BeamError> {
-        let n = self.size();
-        let mat =
-            SparseColMat::<usize, f64>::new_from_argsort(self.symbolic.clone(), &self.argsort, &self.values)
-                .map_err(|e| BeamError::Numerical(format!("sparse matrix: {e:?}")))?;
-        let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), mat.as_ref())
-            .map_err(|e| BeamError::Numerical(format!("singular Jacobian: {e:?}")))?;
-        let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| -self.residual[i]);
-        lu.solve_in_place(rhs.as_mut());
-        let x: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
-        if x.iter().any(|v| !v.is_finite()) {
+    pub fn solve(&mut self) -> Result<Vec<f64>, BeamError> {
+        self.lu.factor(&self.values).map_err(|e| BeamError::Numerical(format!("Jacobian: {e}")))?;
+        for (x, r) in self.solution.iter_mut().zip(&self.residual) {
+            *x = -r;
+        }
+        self.lu.solve_in_place(&mut self.solution).map_err(|e| BeamError::Numerical(e.to_string()))?;
+        if self.solution.iter().any(|v| !v.is_finite()) {
             return Err(BeamError::Numerical("the linear solve produced non-finite values".into()));
         }
-        Ok(x)
+        Ok(self.solution.clone())
     }
 
     /// The last assembled Jacobian as a dense matrix (for modal analysis and tests).
     pub fn dense_jacobian(&self) -> nalgebra::DMatrix<f64> {
         let n = self.size();
         let mut m = nalgebra::DMatrix::zeros(n, n);
-        let mat =
-            SparseColMat::<usize, f64>::new_from_argsort(self.symbolic.clone(), &self.argsort, &self.values)
-                .expect("pattern built by this assembler");
+        let mat = self.lu.matrix(&self.values).expect("pattern built by this assembler");
         for j in 0..n {
             let col = mat.as_ref().col_range(j);
             let rows = mat.as_ref().row_idx();

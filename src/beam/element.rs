@@ -188,6 +188,8 @@ fn point_inertia<T: RealField + Copy>(
 }
 
 /// Residual of one element (elastic + inertial − weight), see the module documentation.
+/// With `with_inertia` false (statics) the inertial terms are left out and only the weight
+/// acts.
 /// `near` is the real part of the middle node's CRV, used to unwrap the end nodes' CRVs
 /// onto the same branch before interpolation.
 pub fn element_residual<T: RealField + Copy>(
@@ -231,7 +233,11 @@ pub fn element_residual<T: RealField + Copy>(
         }
     }
 
-    if with_inertia && section.mass_per_length > 0.0 {
+    // Without inertia (statics) only the weight remains: the rates and A's motion are ignored.
+    let rest = BodyKinematics::at_rest();
+    let body = if with_inertia { body } else { &rest };
+    let rate = |v: Vector3<T>| if with_inertia { v } else { Vector3::zeros() };
+    if section.mass_per_length > 0.0 {
         for gp in &geometry.mass_points {
             let w: T = cst(gp.weight);
             let mut k = NodeKinematics {
@@ -246,10 +252,10 @@ pub fn element_residual<T: RealField + Copy>(
                 let ni: T = cst(gp.n[i]);
                 k.pos += nodes[i].pos * ni;
                 k.crv += crv[i] * ni;
-                k.vel += nodes[i].vel * ni;
-                k.crv_rate += nodes[i].crv_rate * ni;
-                k.acc += nodes[i].acc * ni;
-                k.crv_acc += nodes[i].crv_acc * ni;
+                k.vel += rate(nodes[i].vel) * ni;
+                k.crv_rate += rate(nodes[i].crv_rate) * ni;
+                k.acc += rate(nodes[i].acc) * ni;
+                k.crv_acc += rate(nodes[i].crv_acc) * ni;
             }
             let (cf, moment, c, tm) = point_inertia(
                 &k.pos,

@@ -6,7 +6,7 @@ use super::BeamError;
 use super::assembly::{Assembler, AssemblyInputs, Seeds};
 use super::element::BodyKinematics;
 use super::loads::NodalLoad;
-use super::model::BeamModel;
+use super::model::{BeamModel, BodyDofs};
 use super::state::BeamState;
 use crate::math::rotation::crv_rescale;
 
@@ -94,7 +94,7 @@ pub(crate) fn apply_increment(assembler: &Assembler, state: &mut BeamState, dx: 
 }
 
 /// Solve the nonlinear static equilibrium of `model` under `loads` and its weight, from
-/// `initial` (the undeformed state when `None`). Loads and weight are applied in
+/// `initial` (the undeformed state when `None`), with the body frame A held fixed. Loads and weight are applied in
 /// `settings.load_steps` equal increments.
 pub fn solve_static(
     model: &BeamModel,
@@ -103,6 +103,10 @@ pub fn solve_static(
     initial: Option<&BeamState>,
 ) -> Result<StaticSolution, BeamError> {
     settings.validate().map_err(BeamError::InvalidSettings)?;
+    // Statics hold A fixed: its coordinates are velocities and carry no stiffness.
+    let mut held = model.clone();
+    held.body = BodyDofs::Fixed;
+    let model = &held;
     let mut assembler = Assembler::new(model)?;
     let mut state = initial.cloned().unwrap_or_else(|| BeamState::reference(model));
     let size_scale = model.positions.iter().fold(0.0_f64, |a, p| a.max(p.norm()));
