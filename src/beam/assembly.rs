@@ -3,27 +3,32 @@
 //!
 //! The Jacobian is the combination `cq ∂r/∂q + cq̇ ∂r/∂q̇ + cq̈ ∂r/∂q̈ + cχ ∂r/∂χ + cχ̇ ∂r/∂χ̇`
 //! chosen by [`Seeds`]: the tangent stiffness (statics), the Newmark iteration matrix, or the
-//! mass and gyroscopic matrices alone. Each element is evaluated once with dual numbers
-//! whose derivative parts carry those coefficients, so every Jacobian is exact.
+//! mass and gyroscopic matrices alone. The point functions of [`super::element`] are
+//! differentiated exactly with small dual numbers at each integration point (with respect to
+//! the interpolated `R'`, `ψ`, `ψ'` for the elastic forces, and to a point variation of
+//! `(R, ψ)` and the body coordinates for the inertia), and the chain rule through the shape
+//! functions gives the element matrices.
 
 use faer::sparse::Pair;
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
 
 use super::BeamError;
-use super::element::{
-    BodyKinematics, ElementGeometry, NodeKinematics, Residual, element_residual, lumped_mass_residual,
-};
+use super::element::{BodyKinematics, ElementGeometry, GaussPoint, NodeKinematics, inertia_point, stiffness_point};
 use super::loads::{LoadFrame, NodalLoad};
-use super::model::{BeamModel, BodyDofs};
+use super::model::{BeamModel, BodyDofs, TranslationAxis};
 use super::state::{BeamState, translation_direction};
 use crate::math::rotation::{crv_to_rotation, tangent};
 use crate::math::sparse_lu::SparseLu;
 
 /// Local unknowns of one element: 3 nodes × 6, plus up to 6 rigid-body coordinates.
 pub const LOCAL_DOFS: usize = 24;
-/// The dual number type of the element Jacobians.
-pub type Dual = DualSVec64<LOCAL_DOFS>;
+/// At most this many body-frame coordinates.
+pub const MAX_BODY_DOFS: usize = 6;
+/// Dual numbers of the elastic point function: `R'`, `ψ`, `ψ'`.
+type StiffDual = DualSVec64<9>;
+/// Dual numbers of the inertial point function: `δR`, `δψ` and the body coordinates.
+type MassDual = DualSVec64<12>;
 
 /// Coefficients of the Jacobian combination (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,17 +52,13 @@ impl Seeds {
     pub const GYROSCOPIC: Self = Self { q: 0.0, qd: 1.0, qdd: 0.0, chi: 1.0, chi_dot: 0.0 };
     /// Mass matrix M = [∂r/∂q̈, ∂r/∂χ̇].
     pub const MASS: Self = Self { q: 0.0, qd: 0.0, qdd: 1.0, chi: 0.0, chi_dot: 1.0 };
+    /// No Jacobian (residual only).
+    pub const NONE: Self = Self { q: 0.0, qd: 0.0, qdd: 0.0, chi: 0.0, chi_dot: 0.0 };
 
     /// Newmark iteration matrix for increments of q and χ at step `dt` (s):
     /// q̇ moves by γ/(β dt), q̈ by 1/(β dt²), χ̇ by 1/(γ dt).
     pub fn newmark(beta: f64, gamma: f64, dt: f64) -> Self {
-        Self {
-            q: 1.0,
-            qd: gamma / (beta * dt),
-            qdd: 1.0 / (beta * dt * dt),
-            chi: 1.0,
-            chi_dot: 1.0 / (gamma * dt),
-        }
+        Self { q: 1.0, qd: gamma / (beta * dt), qdd: 1.0 / (beta * dt * dt), chi: 1.0, chi_dot: 1.0 / (gamma * dt) }
     }
 }
 
@@ -105,8 +106,51 @@ pub struct AssemblyInputs<'a> {
     pub gravity_factor: f64,
     /// Motion of A when its degrees of freedom are [`BodyDofs::Fixed`] (at rest otherwise).
     pub prescribed_body: BodyKinematics<f64>,
-    /// Include inertial terms (false for statics).
+    /// Include inertial terms (false for statics: weight only).
     pub inertia: bool,
+}
+
+/// The present unknowns of a group of nodes: `(local slot, global unknown)`; local slots are
+/// `6 i + c` for the group's node i and `18 + k` for body coordinate k.
+#[derive(Clone, Copy)]
+struct Slots {
+    items: [(usize, usize); LOCAL_DOFS],
+    len: usize,
+}
+
+impl Slots {
+    fn new(dofs: &DofMap, nodes: &[usize]) -> Self {
+        let mut s = Self { items: [(0, 0); LOCAL_DOFS], len: 0 };
+        for (i, &n) in nodes.iter().enumerate() {
+            if let Some(g) = dofs.node[n] {
+                for c in 0..6 {
+                    s.items[s.len] = (6 * i + c, g + c);
+                    s.len += 1;
+                }
+            }
+        }
+        for k in 0..dofs.body {
+            s.items[s.len] = (18 + k, dofs.structural + k);
+            s.len += 1;
+        }
+        s
+    }
+
+    fn as_slice(&self) -> &[(usize, usize)] {
+        &self.items[..self.len]
+    }
+}
+
+/// Residual and Jacobian of one group in local slots.
+struct LocalSystem {
+    r: [f64; LOCAL_DOFS],
+    j: [[f64; LOCAL_DOFS]; LOCAL_DOFS],
+}
+
+impl LocalSystem {
+    fn zero() -> Self {
+        Self { r: [0.0; LOCAL_DOFS], j: [[0.0; LOCAL_DOFS]; LOCAL_DOFS] }
+    }
 }
 
 /// Assembled residual and Jacobian of a model, with the sparse LU reused across calls.
@@ -121,28 +165,52 @@ pub struct Assembler {
     solution: Vec<f64>,
 }
 
-/// The value of `x` with the derivative `coef` in local slot `slot`.
 #[inline]
-fn seeded(x: f64, slot: usize, coef: f64) -> Dual {
+fn seeded<const N: usize>(x: f64, slot: usize, coef: f64) -> DualSVec64<N> {
     if coef == 0.0 {
-        return Dual::from_re(x);
+        return DualSVec64::from_re(x);
     }
-    let mut eps = SVector::<f64, LOCAL_DOFS>::zeros();
+    let mut eps = SVector::<f64, N>::zeros();
     eps[slot] = coef;
-    Dual::new(x, Derivative::some(eps))
+    DualSVec64::new(x, Derivative::some(eps))
 }
 
 #[inline]
-fn derivative(x: &Dual) -> SVector<f64, LOCAL_DOFS> {
-    x.eps.0.unwrap_or_else(SVector::zeros)
+fn seeded3<const N: usize>(v: &Vector3<f64>, first_slot: usize, coef: f64) -> Vector3<DualSVec64<N>> {
+    Vector3::new(seeded(v.x, first_slot, coef), seeded(v.y, first_slot + 1, coef), seeded(v.z, first_slot + 2, coef))
+}
+
+/// Values and the 3 × N derivative block of a dual 3-vector.
+#[inline]
+fn split<const N: usize>(v: &Vector3<DualSVec64<N>>) -> (Vector3<f64>, SMatrix<f64, 3, N>) {
+    let mut d = SMatrix::<f64, 3, N>::zeros();
+    for r in 0..3 {
+        if let Some(e) = &v[r].eps.0 {
+            d.set_row(r, &e.transpose());
+        }
+    }
+    (Vector3::new(v.x.re, v.y.re, v.z.re), d)
+}
+
+/// Jacobian of the map from a node's CRV to the CRV unwrapped near `near`
+/// (`ψ ↦ ψ (1 + 2πk/|ψ|)`), and the unwrapped CRV.
+fn unwrap_with_jacobian(psi: &Vector3<f64>, near: &Vector3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    let unwrapped = crate::math::rotation::crv_unwrap_near(psi, near);
+    let phi = psi.norm();
+    if (unwrapped - psi).norm() < 1e-14 || phi < 1e-12 {
+        return (unwrapped, Matrix3::identity());
+    }
+    let a = unwrapped.norm() - phi; // 2πk, signed
+    let jac = Matrix3::identity() * (1.0 + a / phi) - psi * psi.transpose() * (a / phi.powi(3));
+    (unwrapped, jac)
 }
 
 impl Assembler {
     /// Prepare the assembly of `model` (validates it).
     pub fn new(model: &BeamModel) -> Result<Self, BeamError> {
         model.validate()?;
-        if model.body.count() > LOCAL_DOFS - 18 {
-            return Err(BeamError::InvalidModel("at most 6 body-frame coordinates".into()));
+        if model.body.count() > MAX_BODY_DOFS {
+            return Err(BeamError::InvalidModel(format!("at most {MAX_BODY_DOFS} body-frame coordinates")));
         }
         let dofs = DofMap::new(model);
         let geometry = (0..model.elements.len()).map(|e| ElementGeometry::new(model, e)).collect();
@@ -152,40 +220,25 @@ impl Assembler {
         Ok(Self { residual: vec![0.0; n], values: vec![0.0; pattern.len()], dofs, geometry, lu, solution: vec![0.0; n] })
     }
 
-    /// Local unknown slots of a group of nodes: `(local slot, global unknown)`.
-    fn local_slots(dofs: &DofMap, nodes: &[usize]) -> Vec<(usize, usize)> {
-        let mut slots = Vec::with_capacity(6 * nodes.len() + dofs.body);
-        for (i, &n) in nodes.iter().enumerate() {
-            if let Some(g) = dofs.node[n] {
-                slots.extend((0..6).map(|c| (6 * i + c, g + c)));
-            }
-        }
-        slots.extend((0..dofs.body).map(|k| (18 + k, dofs.structural + k)));
-        slots
-    }
-
-    /// Rows of a group of nodes: nodal rows, then body rows.
-    fn groups(model: &BeamModel) -> Vec<Vec<usize>> {
-        let mut g: Vec<Vec<usize>> = model.elements.iter().map(|e| e.nodes.to_vec()).collect();
-        g.extend(model.lumped_masses.iter().map(|m| vec![m.node]));
-        g
+    /// Groups in assembly order: elements, lumped masses, then one per node for nodal loads.
+    fn groups(model: &BeamModel) -> impl Iterator<Item = Vec<usize>> + '_ {
+        model
+            .elements
+            .iter()
+            .map(|e| e.nodes.to_vec())
+            .chain(model.lumped_masses.iter().map(|m| vec![m.node]))
+            .chain((0..model.node_count()).map(|n| vec![n]))
     }
 
     fn pattern(model: &BeamModel, dofs: &DofMap) -> Vec<Pair<usize, usize>> {
         let mut out = Vec::new();
-        let mut push_group = |nodes: &[usize]| {
-            let slots = Self::local_slots(dofs, nodes);
-            for &(_, row) in &slots {
-                for &(_, col) in &slots {
+        for nodes in Self::groups(model) {
+            let slots = Slots::new(dofs, &nodes);
+            for &(_, row) in slots.as_slice() {
+                for &(_, col) in slots.as_slice() {
                     out.push(Pair { row, col });
                 }
             }
-        };
-        for nodes in Self::groups(model) {
-            push_group(&nodes);
-        }
-        for load in &model_loads_pattern(model) {
-            push_group(&[*load]);
         }
         out
     }
@@ -205,48 +258,56 @@ impl Assembler {
     ) -> Result<(), BeamError> {
         self.residual.iter_mut().for_each(|r| *r = 0.0);
         self.values.iter_mut().for_each(|v| *v = 0.0);
-        let seeds = seeds.unwrap_or(Seeds { q: 0.0, qd: 0.0, qdd: 0.0, chi: 0.0, chi_dot: 0.0 });
+        let seeds = seeds.unwrap_or(Seeds::NONE);
+        let seeds = if inputs.inertia { seeds } else { Seeds { qd: 0.0, qdd: 0.0, chi: 0.0, chi_dot: 0.0, ..seeds } };
         let c_ag = state.body.c_ga().transpose();
         let gravity_a = c_ag * model.gravity * inputs.gravity_factor;
-        let body_rows = body_row_directions(&model.body, &c_ag);
+        let rows = body_row_directions(&model.body, &c_ag);
+        let body = body_kinematics(model, state, &seeds, &c_ag, inputs);
         let mut cursor = 0;
 
         for (e, element) in model.elements.iter().enumerate() {
+            let mut local = LocalSystem::zero();
+            let section = &model.sections[element.section];
             let nodes = element.nodes;
-            let (kin, body) = self.local_kinematics(model, state, &nodes, &seeds, &c_ag, inputs);
-            let kin3 = [kin[0], kin[1], kin[2]];
-            let res = element_residual(
-                &self.geometry[e],
-                &model.sections[element.section],
-                &kin3,
-                &body,
-                &gravity_a,
-                inputs.inertia,
-            );
-            cursor = self.scatter(&nodes, &res, &body_rows, cursor);
+            let near = state.crv(nodes[1]);
+            let unwrapped: [(Vector3<f64>, Matrix3<f64>); 3] = nodes.map(|n| unwrap_with_jacobian(&state.crv(n), &near));
+            let point = PointData::<3>::gather(state, &nodes, &unwrapped, inputs.inertia);
+            for gp in &self.geometry[e].stiffness_points {
+                add_stiffness_point(&mut local, section, gp, &point, &unwrapped, seeds.q);
+            }
+            if section.mass_per_length > 0.0 {
+                for gp in &self.geometry[e].mass_points {
+                    let kin = point.interpolate(&gp.n);
+                    let mass = MassPoint {
+                        mass: section.mass_per_length,
+                        offset: &section.cg_offset,
+                        inertia: &section.inertia,
+                        weight: gp.weight,
+                    };
+                    add_mass_point(&mut local, &mass, &kin, &gp.n, &unwrapped, &body, &gravity_a, &rows, &seeds);
+                }
+            }
+            cursor = self.scatter(&nodes, &local, cursor);
         }
         for m in &model.lumped_masses {
-            let (kin, body) = self.local_kinematics(model, state, &[m.node], &seeds, &c_ag, inputs);
-            let res = if inputs.inertia {
-                lumped_mass_residual(m.mass, &m.offset, &m.inertia, &kin[0], &body, &gravity_a)
-            } else {
-                // Weight only: the inertial terms vanish at rest.
-                let rest = BodyKinematics::at_rest();
-                let k0 = NodeKinematics {
-                    vel: Vector3::zeros(),
-                    crv_rate: Vector3::zeros(),
-                    acc: Vector3::zeros(),
-                    crv_acc: Vector3::zeros(),
-                    ..kin[0]
-                };
-                lumped_mass_residual(m.mass, &m.offset, &m.inertia, &k0, &rest, &gravity_a)
-            };
-            cursor = self.scatter(&[m.node], &res, &body_rows, cursor);
+            let mut local = LocalSystem::zero();
+            let id = (state.crv(m.node), Matrix3::identity());
+            let point = PointData::<1>::gather(state, &[m.node], std::slice::from_ref(&id), inputs.inertia);
+            let kin = point.interpolate(&[1.0]);
+            let mass = MassPoint { mass: m.mass, offset: &m.offset, inertia: &m.inertia, weight: 1.0 };
+            add_mass_point(&mut local, &mass, &kin, &[1.0], std::slice::from_ref(&id), &body, &gravity_a, &rows, &seeds);
+            cursor = self.scatter(&[m.node], &local, cursor);
         }
-        for node in model_loads_pattern(model) {
-            let (kin, _) = self.local_kinematics(model, state, &[node], &seeds, &c_ag, inputs);
-            let res = nodal_loads_residual(node, &kin[0], inputs.loads, &c_ag);
-            cursor = self.scatter(&[node], &res, &body_rows, cursor);
+        for node in 0..model.node_count() {
+            let slots = Slots::new(&self.dofs, &[node]);
+            if inputs.loads.iter().any(|l| l.node == node) {
+                let mut local = LocalSystem::zero();
+                add_nodal_loads(&mut local, state, node, inputs.loads, &c_ag, &rows, seeds.q);
+                cursor = self.scatter(&[node], &local, cursor);
+            } else {
+                cursor += slots.len * slots.len;
+            }
         }
         debug_assert_eq!(cursor, self.values.len());
         if self.residual.iter().any(|r| !r.is_finite()) {
@@ -255,68 +316,13 @@ impl Assembler {
         Ok(())
     }
 
-    /// Dual kinematics of the nodes of a group and of the body frame.
-    fn local_kinematics(
-        &self,
-        model: &BeamModel,
-        state: &BeamState,
-        nodes: &[usize],
-        seeds: &Seeds,
-        c_ag: &Matrix3<f64>,
-        inputs: &AssemblyInputs<'_>,
-    ) -> (Vec<NodeKinematics<Dual>>, BodyKinematics<Dual>) {
-        let kin = nodes
-            .iter()
-            .enumerate()
-            .map(|(i, &n)| {
-                let free = self.dofs.node[n].is_some();
-                let v = |arr: &[f64], c: usize, coef: f64| {
-                    seeded(arr[6 * n + c], 6 * i + c, if free { coef } else { 0.0 })
-                };
-                let vec3 = |arr: &[f64], off: usize, coef: f64| {
-                    Vector3::new(v(arr, off, coef), v(arr, off + 1, coef), v(arr, off + 2, coef))
-                };
-                NodeKinematics {
-                    pos: vec3(&state.q, 0, seeds.q),
-                    crv: vec3(&state.q, 3, seeds.q),
-                    vel: vec3(&state.qd, 0, seeds.qd),
-                    crv_rate: vec3(&state.qd, 3, seeds.qd),
-                    acc: vec3(&state.qdd, 0, seeds.qdd),
-                    crv_acc: vec3(&state.qdd, 3, seeds.qdd),
-                }
-            })
-            .collect();
-        let body = body_kinematics(model, state, seeds, c_ag, inputs);
-        (kin, body)
-    }
-
-    /// Add a group's residual and Jacobian entries (in pattern order).
-    fn scatter<const N: usize>(
-        &mut self,
-        nodes: &[usize],
-        res: &Residual<Dual, N>,
-        body_rows: &[(bool, Vector3<f64>)],
-        mut cursor: usize,
-    ) -> usize {
-        let slots = Self::local_slots(&self.dofs, nodes);
-        let body_res: Vec<Dual> = body_rows
-            .iter()
-            .map(|(is_force, dir)| {
-                let v = if *is_force { &res.body_force } else { &res.body_moment };
-                v.x * dir.x + v.y * dir.y + v.z * dir.z
-            })
-            .collect();
-        for &(row_slot, row) in &slots {
-            let r = if row_slot < 18 {
-                let (i, c) = (row_slot / 6, row_slot % 6);
-                res.nodal[i][c / 3][c % 3]
-            } else {
-                body_res[row_slot - 18]
-            };
-            self.residual[row] += r.re;
-            let d = derivative(&r);
-            for &(col_slot, _) in &slots {
-                self.values[cursor] += d[col_slot];
+    /// Add a group's local residual and Jacobian (in pattern order).
+    fn scatter(&mut self, nodes: &[usize], local: &LocalSystem, mut cursor: usize) -> usize {
+        let slots = Slots::new(&self.dofs, nodes);
+        for &(row_slot, row) in slots.as_slice() {
+            self.residual[row] += local.r[row_slot];
+            for &(col_slot, _) in slots.as_slice() {
+                self.values[cursor] += local.j[row_slot][col_slot];
                 cursor += 1;
             }
         }
@@ -341,11 +347,9 @@ impl Assembler {
         let n = self.size();
         let mut m = nalgebra::DMatrix::zeros(n, n);
         let mat = self.lu.matrix(&self.values).expect("pattern built by this assembler");
+        let (rows, vals) = (mat.as_ref().row_idx(), mat.as_ref().val());
         for j in 0..n {
-            let col = mat.as_ref().col_range(j);
-            let rows = mat.as_ref().row_idx();
-            let vals = mat.as_ref().val();
-            for k in col {
+            for k in mat.as_ref().col_range(j) {
                 m[(rows[k], j)] += vals[k];
             }
         }
@@ -353,33 +357,225 @@ impl Assembler {
     }
 }
 
-/// Nodes that may carry nodal loads: every node with a load slot is given one pattern group.
-/// (All nodes, so that the pattern does not depend on which loads are active.)
-fn model_loads_pattern(model: &BeamModel) -> Vec<usize> {
-    (0..model.node_count()).collect()
+/// Nodal values of a group gathered from the state (CRVs unwrapped onto one branch).
+struct PointData<const N: usize> {
+    pos: [Vector3<f64>; N],
+    crv: [Vector3<f64>; N],
+    vel: [Vector3<f64>; N],
+    crv_rate: [Vector3<f64>; N],
+    acc: [Vector3<f64>; N],
+    crv_acc: [Vector3<f64>; N],
 }
 
-/// For each body coordinate: is it a force (translation) row, and its direction in A.
-fn body_row_directions(dofs: &BodyDofs, c_ag: &Matrix3<f64>) -> Vec<(bool, Vector3<f64>)> {
+impl<const N: usize> PointData<N> {
+    /// Rates are zero without inertia (statics: weight only). The CRV rates are not
+    /// transformed by the unwrapping, which in dynamics is the identity (|ψ| < π in A).
+    fn gather(state: &BeamState, nodes: &[usize], unwrapped: &[(Vector3<f64>, Matrix3<f64>)], inertia: bool) -> Self {
+        let rate = |v: Vector3<f64>| if inertia { v } else { Vector3::zeros() };
+        let at = |arr: &[f64], n: usize, off: usize| Vector3::from_column_slice(&arr[6 * n + off..6 * n + off + 3]);
+        Self {
+            pos: std::array::from_fn(|i| state.position(nodes[i])),
+            crv: std::array::from_fn(|i| unwrapped[i].0),
+            vel: std::array::from_fn(|i| rate(at(&state.qd, nodes[i], 0))),
+            crv_rate: std::array::from_fn(|i| rate(at(&state.qd, nodes[i], 3))),
+            acc: std::array::from_fn(|i| rate(at(&state.qdd, nodes[i], 0))),
+            crv_acc: std::array::from_fn(|i| rate(at(&state.qdd, nodes[i], 3))),
+        }
+    }
+
+    fn interpolate(&self, n: &[f64]) -> NodeKinematics<f64> {
+        let mix = |a: &[Vector3<f64>; N]| (0..N).map(|i| a[i] * n[i]).sum::<Vector3<f64>>();
+        NodeKinematics {
+            pos: mix(&self.pos),
+            crv: mix(&self.crv),
+            vel: mix(&self.vel),
+            crv_rate: mix(&self.crv_rate),
+            acc: mix(&self.acc),
+            crv_acc: mix(&self.crv_acc),
+        }
+    }
+}
+
+/// Elastic forces of one integration point and their Jacobian (× `coef` = seeds.q).
+fn add_stiffness_point(
+    local: &mut LocalSystem,
+    section: &super::model::Section,
+    gp: &GaussPoint,
+    point: &PointData<3>,
+    unwrapped: &[(Vector3<f64>, Matrix3<f64>); 3],
+    coef: f64,
+) {
+    let dr: Vector3<f64> = (0..3).map(|i| point.pos[i] * gp.dn[i]).sum();
+    let psi: Vector3<f64> = (0..3).map(|i| point.crv[i] * gp.n[i]).sum();
+    let dpsi: Vector3<f64> = (0..3).map(|i| point.crv[i] * gp.dn[i]).sum();
+    let w = gp.weight;
+    let coef_d = if coef == 0.0 { 0.0 } else { 1.0 };
+    let out = stiffness_point::<StiffDual>(
+        section,
+        gp,
+        &seeded3(&dr, 0, coef_d),
+        &seeded3(&psi, 3, coef_d),
+        &seeded3(&dpsi, 6, coef_d),
+    );
+    let (cf, d_cf) = split(&out[0]);
+    let (rot, d_rot) = split(&out[1]);
+    let (tmom, d_tmom) = split(&out[2]);
+    for i in 0..3 {
+        for c in 0..3 {
+            local.r[6 * i + c] += w * gp.dn[i] * cf[c];
+            local.r[6 * i + 3 + c] += w * (gp.n[i] * rot[c] + gp.dn[i] * tmom[c]);
+        }
+    }
+    if coef == 0.0 {
+        return;
+    }
+    // Derivatives of the row vectors with respect to (R', ψ, ψ'), 3 × 9 each.
+    for i in 0..3 {
+        let row_r = d_cf * (w * gp.dn[i] * coef);
+        let row_psi = (d_rot * gp.n[i] + d_tmom * gp.dn[i]) * (w * coef);
+        for j in 0..3 {
+            let u = &unwrapped[j].1;
+            // ∂/∂R_j = dN_j (∂/∂R'); ∂/∂ψ_j = (N_j ∂/∂ψ + dN_j ∂/∂ψ') U_j.
+            let col_r = |m: &SMatrix<f64, 3, 9>| m.fixed_columns::<3>(0) * gp.dn[j];
+            let col_psi = |m: &SMatrix<f64, 3, 9>| (m.fixed_columns::<3>(3) * gp.n[j] + m.fixed_columns::<3>(6) * gp.dn[j]) * u;
+            add_block(local, 6 * i, 6 * j, &col_r(&row_r));
+            add_block(local, 6 * i, 6 * j + 3, &col_psi(&row_r));
+            add_block(local, 6 * i + 3, 6 * j, &col_r(&row_psi));
+            add_block(local, 6 * i + 3, 6 * j + 3, &col_psi(&row_psi));
+        }
+    }
+}
+
+#[inline]
+fn add_block(local: &mut LocalSystem, row: usize, col: usize, m: &Matrix3<f64>) {
+    for r in 0..3 {
+        for c in 0..3 {
+            local.j[row + r][col + c] += m[(r, c)];
+        }
+    }
+}
+
+/// Mass properties of a point.
+struct MassPoint<'a> {
+    mass: f64,
+    offset: &'a Vector3<f64>,
+    inertia: &'a Matrix3<f64>,
+    /// Integration weight (m) for distributed mass, 1 for a lumped mass.
+    weight: f64,
+}
+
+/// Inertia and weight of one point and their Jacobian: the point variation `(δR, δψ)` is
+/// seeded with (cq, cq̇, cq̈) on (position, rate, acceleration), the body coordinates with
+/// (cχ, cχ̇); the chain rule to the nodes goes through the shape functions `n`.
+#[allow(clippy::too_many_arguments)]
+fn add_mass_point(
+    local: &mut LocalSystem,
+    mass: &MassPoint<'_>,
+    kin: &NodeKinematics<f64>,
+    n: &[f64],
+    unwrapped: &[(Vector3<f64>, Matrix3<f64>)],
+    body: &BodyKinematics<MassDual>,
+    gravity_a: &Vector3<f64>,
+    rows: &[BodyRow],
+    seeds: &Seeds,
+) {
+    let dual_kin = NodeKinematics {
+        pos: seeded3::<12>(&kin.pos, 0, seeds.q),
+        crv: seeded3(&kin.crv, 3, seeds.q),
+        vel: seeded3(&kin.vel, 0, seeds.qd),
+        crv_rate: seeded3(&kin.crv_rate, 3, seeds.qd),
+        acc: seeded3(&kin.acc, 0, seeds.qdd),
+        crv_acc: seeded3(&kin.crv_acc, 3, seeds.qdd),
+    };
+    let out = inertia_point(&dual_kin, body, gravity_a, mass.mass, mass.offset, mass.inertia);
+    let w = mass.weight;
+    let (cf, d_cf) = split(&out[0]);
+    let (tmom, d_tmom) = split(&out[1]);
+    let (bm, d_bm) = split(&out[2]);
+    let nb = rows.len();
+    for (i, &ni) in n.iter().enumerate() {
+        for c in 0..3 {
+            local.r[6 * i + c] += w * ni * cf[c];
+            local.r[6 * i + 3 + c] += w * ni * tmom[c];
+        }
+    }
+    // Body rows: projections of the body force (C f) and moment.
+    let body_value = |row: &BodyRow| match row {
+        BodyRow::Force(d) => d.dot(&cf),
+        BodyRow::Moment(a) => a.dot(&bm),
+    };
+    let body_deriv = |row: &BodyRow| -> SMatrix<f64, 1, 12> {
+        match row {
+            BodyRow::Force(d) => d.transpose() * d_cf,
+            BodyRow::Moment(a) => a.transpose() * d_bm,
+        }
+    };
+    for (k, row) in rows.iter().enumerate() {
+        local.r[18 + k] += w * body_value(row);
+    }
+    // Nodal rows and columns.
+    for (i, &ni) in n.iter().enumerate() {
+        for (j, &nj) in n.iter().enumerate() {
+            let u = &unwrapped[j].1;
+            let s = w * ni * nj;
+            add_block(local, 6 * i, 6 * j, &(d_cf.fixed_columns::<3>(0) * s));
+            add_block(local, 6 * i, 6 * j + 3, &(d_cf.fixed_columns::<3>(3) * u * s));
+            add_block(local, 6 * i + 3, 6 * j, &(d_tmom.fixed_columns::<3>(0) * s));
+            add_block(local, 6 * i + 3, 6 * j + 3, &(d_tmom.fixed_columns::<3>(3) * u * s));
+        }
+        for k in 0..nb {
+            for c in 0..3 {
+                local.j[6 * i + c][18 + k] += w * ni * d_cf[(c, 6 + k)];
+                local.j[6 * i + 3 + c][18 + k] += w * ni * d_tmom[(c, 6 + k)];
+            }
+        }
+    }
+    for (k, row) in rows.iter().enumerate() {
+        let d = body_deriv(row);
+        for (j, &nj) in n.iter().enumerate() {
+            let u = &unwrapped[j].1;
+            let d_psi = d.fixed_columns::<3>(3) * u;
+            for c in 0..3 {
+                local.j[18 + k][6 * j + c] += w * nj * d[c];
+                local.j[18 + k][6 * j + 3 + c] += w * nj * d_psi[c];
+            }
+        }
+        for l in 0..nb {
+            local.j[18 + k][18 + l] += w * d[6 + l];
+        }
+    }
+}
+
+/// A body-frame equation: the force along a direction, or the moment about an axis (in A).
+#[derive(Debug, Clone, Copy)]
+enum BodyRow {
+    Force(Vector3<f64>),
+    Moment(Vector3<f64>),
+}
+
+fn body_row_directions(dofs: &BodyDofs, c_ag: &Matrix3<f64>) -> Vec<BodyRow> {
     match dofs {
         BodyDofs::Fixed => vec![],
         BodyDofs::Free { translations, rotations } => translations
             .iter()
-            .map(|t| (true, translation_direction(t, c_ag)))
-            .chain(rotations.iter().map(|a| (false, *a)))
+            .map(|t| BodyRow::Force(translation_direction(t, c_ag)))
+            .chain(rotations.iter().map(|a| BodyRow::Moment(*a)))
             .collect(),
     }
 }
 
-/// Dual body kinematics from the body coordinates (or the prescribed motion).
+/// Dual body kinematics from the body coordinates (slots 6 + k), or the prescribed motion.
 fn body_kinematics(
     model: &BeamModel,
     state: &BeamState,
     seeds: &Seeds,
     c_ag: &Matrix3<f64>,
     inputs: &AssemblyInputs<'_>,
-) -> BodyKinematics<Dual> {
-    let lift = |v: &Vector3<f64>| v.map(Dual::from_re);
+) -> BodyKinematics<MassDual> {
+    let lift = |v: &Vector3<f64>| v.map(MassDual::from_re);
+    if !inputs.inertia {
+        return BodyKinematics::at_rest();
+    }
     match &model.body {
         BodyDofs::Fixed => BodyKinematics {
             omega: lift(&inputs.prescribed_body.omega),
@@ -388,26 +584,21 @@ fn body_kinematics(
         },
         BodyDofs::Free { translations, rotations } => {
             let nt = translations.len();
-            let chi: Vec<Dual> =
-                state.body.chi.iter().enumerate().map(|(k, &x)| seeded(x, 18 + k, seeds.chi)).collect();
-            let chi_dot: Vec<Dual> = state
-                .body
-                .chi_dot
-                .iter()
-                .enumerate()
-                .map(|(k, &x)| seeded(x, 18 + k, seeds.chi_dot))
-                .collect();
-            let mut omega = Vector3::<Dual>::zeros();
-            let mut omega_dot = Vector3::<Dual>::zeros();
+            let chi: Vec<MassDual> =
+                state.body.chi.iter().enumerate().map(|(k, &x)| seeded(x, 6 + k, seeds.chi)).collect();
+            let chi_dot: Vec<MassDual> =
+                state.body.chi_dot.iter().enumerate().map(|(k, &x)| seeded(x, 6 + k, seeds.chi_dot)).collect();
+            let mut omega = Vector3::<MassDual>::zeros();
+            let mut omega_dot = Vector3::<MassDual>::zeros();
             for (k, a) in rotations.iter().enumerate() {
                 omega += lift(a) * chi[nt + k];
                 omega_dot += lift(a) * chi_dot[nt + k];
             }
-            let mut origin_acc = Vector3::<Dual>::zeros();
+            let mut origin_acc = Vector3::<MassDual>::zeros();
             for (k, t) in translations.iter().enumerate() {
                 let dir = lift(&translation_direction(t, c_ag));
                 origin_acc += dir * chi_dot[k];
-                if matches!(t, super::model::TranslationAxis::Body(_)) {
+                if matches!(t, TranslationAxis::Body(_)) {
                     // v̇_A + ω × v_A for a body-fixed axis; a global axis is inertial already.
                     origin_acc += omega.cross(&(dir * chi[k]));
                 }
@@ -417,20 +608,25 @@ fn body_kinematics(
     }
 }
 
-/// Residual of the external loads applied at `node` (minus the applied forces).
-fn nodal_loads_residual(
+/// External loads at `node` (minus the applied forces), with their Jacobian for follower
+/// loads (× seeds.q). Virtual work: `δR·F + δθ_B·(Cᵀ M_A + M_B)`, `δθ_B = T δψ`.
+fn add_nodal_loads(
+    local: &mut LocalSystem,
+    state: &BeamState,
     node: usize,
-    kin: &NodeKinematics<Dual>,
     loads: &[NodalLoad],
     c_ag: &Matrix3<f64>,
-) -> Residual<Dual, 1> {
-    let mut force = Vector3::<Dual>::zeros();
-    let mut moment_a = Vector3::<Dual>::zeros();
-    let mut moment_b = Vector3::<Dual>::zeros();
-    let lift = |v: &Vector3<f64>| v.map(Dual::from_re);
-    let mut any = false;
+    rows: &[BodyRow],
+    coef: f64,
+) {
+    let pos = seeded3::<12>(&state.position(node), 0, coef);
+    let crv = seeded3::<12>(&state.crv(node), 3, coef);
+    let lift = |v: &Vector3<f64>| v.map(MassDual::from_re);
+    let c = crv_to_rotation(&crv);
+    let tm = tangent(&crv);
+    let (mut force, mut moment_a, mut moment_b) =
+        (Vector3::<MassDual>::zeros(), Vector3::<MassDual>::zeros(), Vector3::<MassDual>::zeros());
     for l in loads.iter().filter(|l| l.node == node) {
-        any = true;
         match l.frame {
             LoadFrame::Body => {
                 force += lift(&l.force);
@@ -441,27 +637,32 @@ fn nodal_loads_residual(
                 moment_a += lift(&(c_ag * l.moment));
             }
             LoadFrame::Follower => {
-                let c = crv_to_rotation(&kin.crv);
                 force += c * lift(&l.force);
                 moment_b += lift(&l.moment);
             }
         }
     }
-    if !any {
-        return Residual {
-            nodal: [[Vector3::zeros(), Vector3::zeros()]],
-            body_force: Vector3::zeros(),
-            body_moment: Vector3::zeros(),
-        };
-    }
-    let c = crv_to_rotation(&kin.crv);
-    let tm = tangent(&kin.crv);
-    // δW = δR·F + δθ_B·(Cᵀ M_A + M_B), δθ_B = T δψ.
     let moment_total_b = c.tr_mul(&moment_a) + moment_b;
-    let moment_total_a = c * moment_total_b;
-    Residual {
-        nodal: [[-force, -(tm.tr_mul(&moment_total_b))]],
-        body_force: -force,
-        body_moment: -(kin.pos.cross(&force) + moment_total_a),
+    let outs = [-force, -(tm.tr_mul(&moment_total_b)), -(pos.cross(&force) + c * moment_total_b)];
+    let (f, d_f) = split(&outs[0]);
+    let (m, d_m) = split(&outs[1]);
+    let (bm, d_bm) = split(&outs[2]);
+    for cc in 0..3 {
+        local.r[cc] += f[cc];
+        local.r[3 + cc] += m[cc];
+        for k in 0..6 {
+            local.j[cc][k] += d_f[(cc, k)];
+            local.j[3 + cc][k] += d_m[(cc, k)];
+        }
+    }
+    for (k, row) in rows.iter().enumerate() {
+        let (value, d) = match row {
+            BodyRow::Force(dir) => (dir.dot(&f), dir.transpose() * d_f),
+            BodyRow::Moment(a) => (a.dot(&bm), a.transpose() * d_bm),
+        };
+        local.r[18 + k] += value;
+        for c in 0..6 {
+            local.j[18 + k][c] += d[c];
+        }
     }
 }

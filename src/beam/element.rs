@@ -21,7 +21,7 @@
 use nalgebra::{Matrix3, RealField, Vector3};
 
 use super::model::{BeamModel, Section};
-use crate::math::rotation::{crv_to_rotation, crv_unwrap_near, real_part, tangent, tangent_derivative};
+use crate::math::rotation::{crv_to_rotation, crv_unwrap_near, tangent, tangent_derivative};
 
 /// Gauss–Legendre points and weights on [−1, 1].
 const GAUSS2: [(f64, f64); 2] = [(-0.577_350_269_189_625_8, 1.0), (0.577_350_269_189_625_8, 1.0)];
@@ -127,28 +127,6 @@ impl<T: RealField + Copy> BodyKinematics<T> {
     }
 }
 
-/// Generalised forces of an element or a point: per node `[force (on R), moment (on ψ)]`
-/// residual components, and the resultant inertial force and moment on A (about its origin).
-#[derive(Debug, Clone, Copy)]
-pub struct Residual<T: RealField + Copy, const N: usize> {
-    /// Per node: the residual rows of R and of ψ.
-    pub nodal: [[Vector3<T>; 2]; N],
-    /// Residual of the translational body-frame equation (N, in A).
-    pub body_force: Vector3<T>,
-    /// Residual of the rotational body-frame equation (N m, in A, about A's origin).
-    pub body_moment: Vector3<T>,
-}
-
-impl<T: RealField + Copy, const N: usize> Residual<T, N> {
-    fn zero() -> Self {
-        Self {
-            nodal: [[Vector3::zeros(); 2]; N],
-            body_force: Vector3::zeros(),
-            body_moment: Vector3::zeros(),
-        }
-    }
-}
-
 /// Inertial force minus weight (in A) and moment about the reference point (in B) of a mass
 /// `mass` with offset `xi` and inertia `inertia` (about its centre), at a point with the given
 /// kinematics. Returns `(C f, m_s, C, T)`.
@@ -187,129 +165,60 @@ fn point_inertia<T: RealField + Copy>(
     (c * f, moment, c, tm)
 }
 
-/// Residual of one element (elastic + inertial − weight), see the module documentation.
-/// With `with_inertia` false (statics) the inertial terms are left out and only the weight
-/// acts.
-/// `near` is the real part of the middle node's CRV, used to unwrap the end nodes' CRVs
-/// onto the same branch before interpolation.
-pub fn element_residual<T: RealField + Copy>(
-    geometry: &ElementGeometry,
+/// Elastic generalised forces at one integration point, from the interpolated `R'`, `ψ`
+/// and `ψ'`: returns `[C F, Tᵀ (F × Cᵀ R') + Dᵀ M, Tᵀ M]`, which enter the residual as
+/// `r_Rᵢ += w Nᵢ' (C F)` and `r_ψᵢ += w [Nᵢ (Tᵀ(F × CᵀR') + DᵀM) + Nᵢ' TᵀM]`.
+pub fn stiffness_point<T: RealField + Copy>(
     section: &Section,
-    nodes: &[NodeKinematics<T>; 3],
-    body: &BodyKinematics<T>,
-    gravity_a: &Vector3<f64>,
-    with_inertia: bool,
-) -> Residual<T, 3> {
-    let near = nodes[1].crv.map(real_part);
-    let crv: [Vector3<T>; 3] =
-        [crv_unwrap_near(&nodes[0].crv, &near), nodes[1].crv, crv_unwrap_near(&nodes[2].crv, &near)];
-    let mut out = Residual::<T, 3>::zero();
-    let stiffness = section.stiffness.map(cst::<T>);
-
-    for gp in &geometry.stiffness_points {
-        let w: T = cst(gp.weight);
-        let (mut psi, mut dpsi, mut dr) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
-        for i in 0..3 {
-            psi += crv[i] * cst::<T>(gp.n[i]);
-            dpsi += crv[i] * cst::<T>(gp.dn[i]);
-            dr += nodes[i].pos * cst::<T>(gp.dn[i]);
-        }
-        let c = crv_to_rotation(&psi);
-        let tm = tangent(&psi);
-        let ctr = c.tr_mul(&dr);
-        let gamma = ctr - gp.gamma0.map(cst::<T>);
-        let kappa = tm * dpsi - gp.kappa0.map(cst::<T>);
-        let strain = nalgebra::Vector6::new(gamma.x, gamma.y, gamma.z, kappa.x, kappa.y, kappa.z);
-        let stress = stiffness * strain;
-        let force = Vector3::new(stress[0], stress[1], stress[2]);
-        let moment = Vector3::new(stress[3], stress[4], stress[5]);
-        let c_force = c * force;
-        let t_moment = tm.tr_mul(&moment);
-        let rot_from_force = tm.tr_mul(&force.cross(&ctr)) + tangent_derivative(&psi, &dpsi).tr_mul(&moment);
-        for i in 0..3 {
-            let (ni, dni): (T, T) = (cst(gp.n[i]), cst(gp.dn[i]));
-            out.nodal[i][0] += c_force * (dni * w);
-            out.nodal[i][1] += (rot_from_force * ni + t_moment * dni) * w;
-        }
-    }
-
-    // Without inertia (statics) only the weight remains: the rates and A's motion are ignored.
-    let rest = BodyKinematics::at_rest();
-    let body = if with_inertia { body } else { &rest };
-    let rate = |v: Vector3<T>| if with_inertia { v } else { Vector3::zeros() };
-    if section.mass_per_length > 0.0 {
-        for gp in &geometry.mass_points {
-            let w: T = cst(gp.weight);
-            let mut k = NodeKinematics {
-                pos: Vector3::zeros(),
-                crv: Vector3::zeros(),
-                vel: Vector3::zeros(),
-                crv_rate: Vector3::zeros(),
-                acc: Vector3::zeros(),
-                crv_acc: Vector3::zeros(),
-            };
-            for i in 0..3 {
-                let ni: T = cst(gp.n[i]);
-                k.pos += nodes[i].pos * ni;
-                k.crv += crv[i] * ni;
-                k.vel += rate(nodes[i].vel) * ni;
-                k.crv_rate += rate(nodes[i].crv_rate) * ni;
-                k.acc += rate(nodes[i].acc) * ni;
-                k.crv_acc += rate(nodes[i].crv_acc) * ni;
-            }
-            let (cf, moment, c, tm) = point_inertia(
-                &k.pos,
-                &k.crv,
-                &k.vel,
-                &k.crv_rate,
-                &k.acc,
-                &k.crv_acc,
-                body,
-                gravity_a,
-                section.mass_per_length,
-                &section.cg_offset,
-                &section.inertia,
-            );
-            let t_moment = tm.tr_mul(&moment);
-            for i in 0..3 {
-                let ni: T = cst(gp.n[i]);
-                out.nodal[i][0] += cf * (ni * w);
-                out.nodal[i][1] += t_moment * (ni * w);
-            }
-            out.body_force += cf * w;
-            out.body_moment += (k.pos.cross(&cf) + c * moment) * w;
-        }
-    }
-    out
+    gp: &GaussPoint,
+    dr: &Vector3<T>,
+    psi: &Vector3<T>,
+    dpsi: &Vector3<T>,
+) -> [Vector3<T>; 3] {
+    let c = crv_to_rotation(psi);
+    let tm = tangent(psi);
+    let ctr = c.tr_mul(dr);
+    let gamma = ctr - gp.gamma0.map(cst::<T>);
+    let kappa = tm * dpsi - gp.kappa0.map(cst::<T>);
+    let k = &section.stiffness;
+    let strain = [gamma.x, gamma.y, gamma.z, kappa.x, kappa.y, kappa.z];
+    let stress: [T; 6] = std::array::from_fn(|i| {
+        (0..6).fold(T::zero(), |acc, j| if k[(i, j)] == 0.0 { acc } else { acc + strain[j] * cst::<T>(k[(i, j)]) })
+    });
+    let force = Vector3::new(stress[0], stress[1], stress[2]);
+    let moment = Vector3::new(stress[3], stress[4], stress[5]);
+    [
+        c * force,
+        tm.tr_mul(&force.cross(&ctr)) + tangent_derivative(psi, dpsi).tr_mul(&moment),
+        tm.tr_mul(&moment),
+    ]
 }
 
-/// Residual of a lumped mass at a node (inertial − weight).
-pub fn lumped_mass_residual<T: RealField + Copy>(
-    mass: f64,
-    offset: &Vector3<f64>,
-    inertia: &Matrix3<f64>,
-    node: &NodeKinematics<T>,
+/// Inertial-minus-weight generalised forces of a mass at one point (an integration point of
+/// an element, per unit length, or a lumped mass): returns `[C f, Tᵀ m_s, R × C f + C m_s]`:
+/// the rows of R and of ψ, and the body-frame moment (the body-frame force is `C f`).
+pub fn inertia_point<T: RealField + Copy>(
+    kin: &NodeKinematics<T>,
     body: &BodyKinematics<T>,
     gravity_a: &Vector3<f64>,
-) -> Residual<T, 1> {
+    mass: f64,
+    xi: &Vector3<f64>,
+    inertia: &Matrix3<f64>,
+) -> [Vector3<T>; 3] {
     let (cf, moment, c, tm) = point_inertia(
-        &node.pos,
-        &node.crv,
-        &node.vel,
-        &node.crv_rate,
-        &node.acc,
-        &node.crv_acc,
+        &kin.pos,
+        &kin.crv,
+        &kin.vel,
+        &kin.crv_rate,
+        &kin.acc,
+        &kin.crv_acc,
         body,
         gravity_a,
         mass,
-        offset,
+        xi,
         inertia,
     );
-    Residual {
-        nodal: [[cf, tm.tr_mul(&moment)]],
-        body_force: cf,
-        body_moment: node.pos.cross(&cf) + c * moment,
-    }
+    [cf, tm.tr_mul(&moment), kin.pos.cross(&cf) + c * moment]
 }
 
 /// Strain energy of an element (J), for energy balances (f64 only).
