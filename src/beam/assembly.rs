@@ -9,7 +9,6 @@
 //! `(R, ψ)` and the body coordinates for the inertia), and the chain rule through the shape
 //! functions gives the element matrices.
 
-use faer::sparse::Pair;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
 
@@ -19,7 +18,7 @@ use super::loads::{LoadFrame, NodalLoad};
 use super::model::{BeamModel, BodyDofs, TranslationAxis};
 use super::state::{BeamState, translation_direction};
 use crate::math::rotation::{crv_to_rotation, tangent};
-use crate::math::sparse_lu::SparseLu;
+use crate::math::banded_lu::BorderedBandedLu;
 
 /// Local unknowns of one element: 3 nodes × 6, plus up to 6 rigid-body coordinates.
 pub const LOCAL_DOFS: usize = 24;
@@ -160,8 +159,9 @@ pub struct Assembler {
     geometry: Vec<ElementGeometry>,
     /// Residual, one entry per unknown.
     pub residual: Vec<f64>,
+    pattern: Vec<(usize, usize)>,
     values: Vec<f64>,
-    lu: SparseLu,
+    lu: BorderedBandedLu,
     solution: Vec<f64>,
 }
 
@@ -216,8 +216,16 @@ impl Assembler {
         let geometry = (0..model.elements.len()).map(|e| ElementGeometry::new(model, e)).collect();
         let pattern = Self::pattern(model, &dofs);
         let n = dofs.total();
-        let lu = SparseLu::new(n, &pattern).map_err(|e| BeamError::Numerical(e.to_string()))?;
-        Ok(Self { residual: vec![0.0; n], values: vec![0.0; pattern.len()], dofs, geometry, lu, solution: vec![0.0; n] })
+        let lu = BorderedBandedLu::new(n, dofs.body, &pattern).map_err(|e| BeamError::Numerical(e.to_string()))?;
+        Ok(Self {
+            residual: vec![0.0; n],
+            values: vec![0.0; pattern.len()],
+            pattern,
+            dofs,
+            geometry,
+            lu,
+            solution: vec![0.0; n],
+        })
     }
 
     /// Groups in assembly order: elements, lumped masses, then one per node for nodal loads.
@@ -230,13 +238,13 @@ impl Assembler {
             .chain((0..model.node_count()).map(|n| vec![n]))
     }
 
-    fn pattern(model: &BeamModel, dofs: &DofMap) -> Vec<Pair<usize, usize>> {
+    fn pattern(model: &BeamModel, dofs: &DofMap) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         for nodes in Self::groups(model) {
             let slots = Slots::new(dofs, &nodes);
             for &(_, row) in slots.as_slice() {
                 for &(_, col) in slots.as_slice() {
-                    out.push(Pair { row, col });
+                    out.push((row, col));
                 }
             }
         }
@@ -344,16 +352,7 @@ impl Assembler {
 
     /// The last assembled Jacobian as a dense matrix (for modal analysis and tests).
     pub fn dense_jacobian(&self) -> nalgebra::DMatrix<f64> {
-        let n = self.size();
-        let mut m = nalgebra::DMatrix::zeros(n, n);
-        let mat = self.lu.matrix(&self.values).expect("pattern built by this assembler");
-        let (rows, vals) = (mat.as_ref().row_idx(), mat.as_ref().val());
-        for j in 0..n {
-            for k in mat.as_ref().col_range(j) {
-                m[(rows[k], j)] += vals[k];
-            }
-        }
-        m
+        self.lu.dense(&self.pattern, &self.values)
     }
 }
 

@@ -1,4 +1,4 @@
 //! Rotations (CRV, quaternions, skew matrices, tangent operator) and B-splines.
 
 pub mod rotation;
-pub mod sparse_lu;
+pub mod banded_lu;
