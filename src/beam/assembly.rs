@@ -13,12 +13,14 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
 
 use super::BeamError;
-use super::element::{BodyKinematics, ElementGeometry, GaussPoint, NodeKinematics, inertia_point, stiffness_point};
+use super::element::{
+    BodyKinematics, ElementGeometry, GaussPoint, NodeKinematics, inertia_point, stiffness_point,
+};
 use super::loads::{LoadFrame, NodalLoad};
 use super::model::{BeamModel, BodyDofs, TranslationAxis};
 use super::state::{BeamState, translation_direction};
-use crate::math::rotation::{crv_to_rotation, tangent};
 use crate::math::banded_lu::BorderedBandedLu;
+use crate::math::rotation::{crv_to_rotation, tangent};
 
 /// Local unknowns of one element: 3 nodes × 6, plus up to 6 rigid-body coordinates.
 pub const LOCAL_DOFS: usize = 24;
@@ -57,7 +59,13 @@ impl Seeds {
     /// Newmark iteration matrix for increments of q and χ at step `dt` (s):
     /// q̇ moves by γ/(β dt), q̈ by 1/(β dt²), χ̇ by 1/(γ dt).
     pub fn newmark(beta: f64, gamma: f64, dt: f64) -> Self {
-        Self { q: 1.0, qd: gamma / (beta * dt), qdd: 1.0 / (beta * dt * dt), chi: 1.0, chi_dot: 1.0 / (gamma * dt) }
+        Self {
+            q: 1.0,
+            qd: gamma / (beta * dt),
+            qdd: 1.0 / (beta * dt * dt),
+            chi: 1.0,
+            chi_dot: 1.0 / (gamma * dt),
+        }
     }
 }
 
@@ -177,7 +185,11 @@ fn seeded<const N: usize>(x: f64, slot: usize, coef: f64) -> DualSVec64<N> {
 
 #[inline]
 fn seeded3<const N: usize>(v: &Vector3<f64>, first_slot: usize, coef: f64) -> Vector3<DualSVec64<N>> {
-    Vector3::new(seeded(v.x, first_slot, coef), seeded(v.y, first_slot + 1, coef), seeded(v.z, first_slot + 2, coef))
+    Vector3::new(
+        seeded(v.x, first_slot, coef),
+        seeded(v.y, first_slot + 1, coef),
+        seeded(v.z, first_slot + 2, coef),
+    )
 }
 
 /// Values and the 3 × N derivative block of a dual 3-vector.
@@ -216,7 +228,8 @@ impl Assembler {
         let geometry = (0..model.elements.len()).map(|e| ElementGeometry::new(model, e)).collect();
         let pattern = Self::pattern(model, &dofs);
         let n = dofs.total();
-        let lu = BorderedBandedLu::new(n, dofs.body, &pattern).map_err(|e| BeamError::Numerical(e.to_string()))?;
+        let lu =
+            BorderedBandedLu::new(n, dofs.body, &pattern).map_err(|e| BeamError::Numerical(e.to_string()))?;
         Ok(Self {
             residual: vec![0.0; n],
             values: vec![0.0; pattern.len()],
@@ -267,7 +280,8 @@ impl Assembler {
         self.residual.iter_mut().for_each(|r| *r = 0.0);
         self.values.iter_mut().for_each(|v| *v = 0.0);
         let seeds = seeds.unwrap_or(Seeds::NONE);
-        let seeds = if inputs.inertia { seeds } else { Seeds { qd: 0.0, qdd: 0.0, chi: 0.0, chi_dot: 0.0, ..seeds } };
+        let seeds =
+            if inputs.inertia { seeds } else { Seeds { qd: 0.0, qdd: 0.0, chi: 0.0, chi_dot: 0.0, ..seeds } };
         let c_ag = state.body.c_ga().transpose();
         let gravity_a = c_ag * model.gravity * inputs.gravity_factor;
         let rows = body_row_directions(&model.body, &c_ag);
@@ -279,7 +293,8 @@ impl Assembler {
             let section = &model.sections[element.section];
             let nodes = element.nodes;
             let near = state.crv(nodes[1]);
-            let unwrapped: [(Vector3<f64>, Matrix3<f64>); 3] = nodes.map(|n| unwrap_with_jacobian(&state.crv(n), &near));
+            let unwrapped: [(Vector3<f64>, Matrix3<f64>); 3] =
+                nodes.map(|n| unwrap_with_jacobian(&state.crv(n), &near));
             let point = PointData::<3>::gather(state, &nodes, &unwrapped, inputs.inertia);
             for gp in &self.geometry[e].stiffness_points {
                 add_stiffness_point(&mut local, section, gp, &point, &unwrapped, seeds.q);
@@ -293,7 +308,9 @@ impl Assembler {
                         inertia: &section.inertia,
                         weight: gp.weight,
                     };
-                    add_mass_point(&mut local, &mass, &kin, &gp.n, &unwrapped, &body, &gravity_a, &rows, &seeds);
+                    add_mass_point(
+                        &mut local, &mass, &kin, &gp.n, &unwrapped, &body, &gravity_a, &rows, &seeds,
+                    );
                 }
             }
             cursor = self.scatter(&nodes, &local, cursor);
@@ -304,7 +321,17 @@ impl Assembler {
             let point = PointData::<1>::gather(state, &[m.node], std::slice::from_ref(&id), inputs.inertia);
             let kin = point.interpolate(&[1.0]);
             let mass = MassPoint { mass: m.mass, offset: &m.offset, inertia: &m.inertia, weight: 1.0 };
-            add_mass_point(&mut local, &mass, &kin, &[1.0], std::slice::from_ref(&id), &body, &gravity_a, &rows, &seeds);
+            add_mass_point(
+                &mut local,
+                &mass,
+                &kin,
+                &[1.0],
+                std::slice::from_ref(&id),
+                &body,
+                &gravity_a,
+                &rows,
+                &seeds,
+            );
             cursor = self.scatter(&[m.node], &local, cursor);
         }
         for node in 0..model.node_count() {
@@ -369,9 +396,16 @@ struct PointData<const N: usize> {
 impl<const N: usize> PointData<N> {
     /// Rates are zero without inertia (statics: weight only). The CRV rates are not
     /// transformed by the unwrapping, which in dynamics is the identity (|ψ| < π in A).
-    fn gather(state: &BeamState, nodes: &[usize], unwrapped: &[(Vector3<f64>, Matrix3<f64>)], inertia: bool) -> Self {
+    fn gather(
+        state: &BeamState,
+        nodes: &[usize],
+        unwrapped: &[(Vector3<f64>, Matrix3<f64>)],
+        inertia: bool,
+    ) -> Self {
         let rate = |v: Vector3<f64>| if inertia { v } else { Vector3::zeros() };
-        let at = |arr: &[f64], n: usize, off: usize| Vector3::from_column_slice(&arr[6 * n + off..6 * n + off + 3]);
+        let at = |arr: &[f64], n: usize, off: usize| {
+            Vector3::from_column_slice(&arr[6 * n + off..6 * n + off + 3])
+        };
         Self {
             pos: std::array::from_fn(|i| state.position(nodes[i])),
             crv: std::array::from_fn(|i| unwrapped[i].0),
@@ -436,7 +470,9 @@ fn add_stiffness_point(
             let u = &unwrapped[j].1;
             // ∂/∂R_j = dN_j (∂/∂R'); ∂/∂ψ_j = (N_j ∂/∂ψ + dN_j ∂/∂ψ') U_j.
             let col_r = |m: &SMatrix<f64, 3, 9>| m.fixed_columns::<3>(0) * gp.dn[j];
-            let col_psi = |m: &SMatrix<f64, 3, 9>| (m.fixed_columns::<3>(3) * gp.n[j] + m.fixed_columns::<3>(6) * gp.dn[j]) * u;
+            let col_psi = |m: &SMatrix<f64, 3, 9>| {
+                (m.fixed_columns::<3>(3) * gp.n[j] + m.fixed_columns::<3>(6) * gp.dn[j]) * u
+            };
             add_block(local, 6 * i, 6 * j, &col_r(&row_r));
             add_block(local, 6 * i, 6 * j + 3, &col_psi(&row_r));
             add_block(local, 6 * i + 3, 6 * j, &col_r(&row_psi));
@@ -585,8 +621,13 @@ fn body_kinematics(
             let nt = translations.len();
             let chi: Vec<MassDual> =
                 state.body.chi.iter().enumerate().map(|(k, &x)| seeded(x, 6 + k, seeds.chi)).collect();
-            let chi_dot: Vec<MassDual> =
-                state.body.chi_dot.iter().enumerate().map(|(k, &x)| seeded(x, 6 + k, seeds.chi_dot)).collect();
+            let chi_dot: Vec<MassDual> = state
+                .body
+                .chi_dot
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| seeded(x, 6 + k, seeds.chi_dot))
+                .collect();
             let mut omega = Vector3::<MassDual>::zeros();
             let mut omega_dot = Vector3::<MassDual>::zeros();
             for (k, a) in rotations.iter().enumerate() {

@@ -21,7 +21,7 @@
 use nalgebra::{Matrix3, RealField, Vector3};
 
 use super::model::{BeamModel, Section};
-use crate::math::rotation::{crv_to_rotation, crv_unwrap_near, tangent, tangent_derivative};
+use crate::math::rotation::{CrvOperators, crv_to_rotation, crv_unwrap_near, tangent};
 
 /// Gauss–Legendre points and weights on [−1, 1].
 const GAUSS2: [(f64, f64); 2] = [(-0.577_350_269_189_625_8, 1.0), (0.577_350_269_189_625_8, 1.0)];
@@ -129,40 +129,54 @@ impl<T: RealField + Copy> BodyKinematics<T> {
 
 /// Inertial force minus weight (in A) and moment about the reference point (in B) of a mass
 /// `mass` with offset `xi` and inertia `inertia` (about its centre), at a point with the given
-/// kinematics. Returns `(C f, m_s, C, T)`.
-#[allow(clippy::too_many_arguments)]
+/// kinematics. Returns `(C f, m_s, operators of ψ)`.
 fn point_inertia<T: RealField + Copy>(
-    pos: &Vector3<T>,
-    crv: &Vector3<T>,
-    vel: &Vector3<T>,
-    crv_rate: &Vector3<T>,
-    acc: &Vector3<T>,
-    crv_acc: &Vector3<T>,
+    kin: &NodeKinematics<T>,
     body: &BodyKinematics<T>,
     gravity_a: &Vector3<f64>,
     mass: f64,
     xi: &Vector3<f64>,
     inertia: &Matrix3<f64>,
-) -> (Vector3<T>, Vector3<T>, Matrix3<T>, Matrix3<T>) {
-    let c = crv_to_rotation(crv);
-    let tm = tangent(crv);
+) -> (Vector3<T>, Vector3<T>, CrvOperators<T>) {
+    let ops = CrvOperators::new(&kin.crv);
     let two: T = cst(2.0);
-    let w = &body.omega;
-    let a = body.origin_acc + body.omega_dot.cross(pos) + w.cross(&w.cross(pos)) + w.cross(vel) * two + acc;
-    let w_b = c.tr_mul(w);
-    let t_rate = tm * crv_rate;
+    let (w, pos) = (&body.omega, &kin.pos);
+    let a = body.origin_acc
+        + body.omega_dot.cross(pos)
+        + w.cross(&w.cross(pos))
+        + w.cross(&kin.vel) * two
+        + kin.acc;
+    let w_b = ops.rotate_transpose(w);
+    let t_rate = ops.tangent(&kin.crv_rate);
     let omega = w_b + t_rate;
     let omega_dot = w_b.cross(&t_rate)
-        + c.tr_mul(&body.omega_dot)
-        + tangent_derivative(crv, crv_rate) * crv_rate
-        + tm * crv_acc;
-    let xi_t: Vector3<T> = xi.map(cst);
+        + ops.rotate_transpose(&body.omega_dot)
+        + ops.tangent_derivative_apply(&kin.crv_rate, &kin.crv_rate)
+        + ops.tangent(&kin.crv_acc);
     let g_t: Vector3<T> = gravity_a.map(cst);
     let m: T = cst(mass);
-    let f = (c.tr_mul(&(a - g_t)) + omega_dot.cross(&xi_t) + omega.cross(&omega.cross(&xi_t))) * m;
-    let j: Matrix3<T> = inertia.map(cst);
-    let moment = xi_t.cross(&f) + j * omega_dot + omega.cross(&(j * omega));
-    (c * f, moment, c, tm)
+    let mut f = ops.rotate_transpose(&(a - g_t)) * m;
+    let mut moment = Vector3::zeros();
+    if xi.norm_squared() > 0.0 {
+        let xi_t: Vector3<T> = xi.map(cst);
+        f += (omega_dot.cross(&xi_t) + omega.cross(&omega.cross(&xi_t))) * m;
+        moment += xi_t.cross(&f);
+    }
+    let j_dot = |v: &Vector3<T>| -> Vector3<T> {
+        Vector3::new(
+            (0..3).fold(T::zero(), |acc, c| {
+                if inertia[(0, c)] == 0.0 { acc } else { acc + v[c] * cst::<T>(inertia[(0, c)]) }
+            }),
+            (0..3).fold(T::zero(), |acc, c| {
+                if inertia[(1, c)] == 0.0 { acc } else { acc + v[c] * cst::<T>(inertia[(1, c)]) }
+            }),
+            (0..3).fold(T::zero(), |acc, c| {
+                if inertia[(2, c)] == 0.0 { acc } else { acc + v[c] * cst::<T>(inertia[(2, c)]) }
+            }),
+        )
+    };
+    moment += j_dot(&omega_dot) + omega.cross(&j_dot(&omega));
+    (ops.rotate(&f), moment, ops)
 }
 
 /// Elastic generalised forces at one integration point, from the interpolated `R'`, `ψ`
@@ -175,22 +189,24 @@ pub fn stiffness_point<T: RealField + Copy>(
     psi: &Vector3<T>,
     dpsi: &Vector3<T>,
 ) -> [Vector3<T>; 3] {
-    let c = crv_to_rotation(psi);
-    let tm = tangent(psi);
-    let ctr = c.tr_mul(dr);
+    let ops = CrvOperators::new(psi);
+    let ctr = ops.rotate_transpose(dr);
     let gamma = ctr - gp.gamma0.map(cst::<T>);
-    let kappa = tm * dpsi - gp.kappa0.map(cst::<T>);
+    let kappa = ops.tangent(dpsi) - gp.kappa0.map(cst::<T>);
     let k = &section.stiffness;
     let strain = [gamma.x, gamma.y, gamma.z, kappa.x, kappa.y, kappa.z];
     let stress: [T; 6] = std::array::from_fn(|i| {
-        (0..6).fold(T::zero(), |acc, j| if k[(i, j)] == 0.0 { acc } else { acc + strain[j] * cst::<T>(k[(i, j)]) })
+        (0..6).fold(
+            T::zero(),
+            |acc, j| if k[(i, j)] == 0.0 { acc } else { acc + strain[j] * cst::<T>(k[(i, j)]) },
+        )
     });
     let force = Vector3::new(stress[0], stress[1], stress[2]);
     let moment = Vector3::new(stress[3], stress[4], stress[5]);
     [
-        c * force,
-        tm.tr_mul(&force.cross(&ctr)) + tangent_derivative(psi, dpsi).tr_mul(&moment),
-        tm.tr_mul(&moment),
+        ops.rotate(&force),
+        ops.tangent_transpose(&force.cross(&ctr)) + ops.tangent_derivative_transpose_apply(dpsi, &moment),
+        ops.tangent_transpose(&moment),
     ]
 }
 
@@ -205,20 +221,8 @@ pub fn inertia_point<T: RealField + Copy>(
     xi: &Vector3<f64>,
     inertia: &Matrix3<f64>,
 ) -> [Vector3<T>; 3] {
-    let (cf, moment, c, tm) = point_inertia(
-        &kin.pos,
-        &kin.crv,
-        &kin.vel,
-        &kin.crv_rate,
-        &kin.acc,
-        &kin.crv_acc,
-        body,
-        gravity_a,
-        mass,
-        xi,
-        inertia,
-    );
-    [cf, tm.tr_mul(&moment), kin.pos.cross(&cf) + c * moment]
+    let (cf, moment, ops) = point_inertia(kin, body, gravity_a, mass, xi, inertia);
+    [cf, ops.tangent_transpose(&moment), kin.pos.cross(&cf) + ops.rotate(&moment)]
 }
 
 /// Strain energy of an element (J), for energy balances (f64 only).

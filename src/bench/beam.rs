@@ -18,7 +18,9 @@ fn median(mut samples: Vec<f64>) -> f64 {
 
 /// Run the beam benchmarks.
 pub fn run() -> Result<BenchReport, crate::Error> {
-    if std::env::var("FW_SEQ").is_ok() { faer::set_global_parallelism(faer::Par::Seq); }
+    if std::env::var("FW_SEQ").is_ok() {
+        faer::set_global_parallelism(faer::Par::Seq);
+    }
     let wing = WingDefinition::hale(1.0, 1.0, Support::Hinge, 32);
     let model = wing.beam_model(true)?;
     let mut report = BenchReport::default();
@@ -46,8 +48,12 @@ pub fn run() -> Result<BenchReport, crate::Error> {
     state.body.chi_dot = vec![0.0];
     let newmark = NewmarkSettings::default();
     let seeds = Seeds::newmark(newmark.beta(), newmark.gamma(), 0.01);
-    let inputs =
-        AssemblyInputs { loads: &[], gravity_factor: 1.0, prescribed_body: BodyKinematics::at_rest(), inertia: true };
+    let inputs = AssemblyInputs {
+        loads: &[],
+        gravity_factor: 1.0,
+        prescribed_body: BodyKinematics::at_rest(),
+        inertia: true,
+    };
     let mut assembler = Assembler::new(&model)?;
     let mut iteration = Vec::new();
     let mut assembly = Vec::new();
@@ -65,6 +71,10 @@ pub fn run() -> Result<BenchReport, crate::Error> {
     report.push("unknowns", assembler.size() as f64, "");
     report.push("static_solve_ms", median(times), "ms");
     report.push("static_iterations", solution.iterations as f64, "");
-    report.push("static_tip_deflection_over_l", solution.state.position(wing.tip_node()).z / wing.semi_span_m, "");
+    report.push(
+        "static_tip_deflection_over_l",
+        solution.state.position(wing.tip_node()).z / wing.semi_span_m,
+        "",
+    );
     Ok(report)
 }

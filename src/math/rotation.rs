@@ -122,6 +122,69 @@ pub fn tangent_derivative<T: RealField + Copy>(psi: &Vector3<T>, v: &Vector3<T>)
         + psi_cross2_v * psi.transpose() * (two * k.dc_dx)
 }
 
+/// The rotation, tangent and tangent-derivative operators of one CRV applied to vectors
+/// (Rodrigues' form, cross products only): much cheaper than forming the matrices when the
+/// scalar is a dual number.
+#[derive(Debug, Clone, Copy)]
+pub struct CrvOperators<T: RealField + Copy> {
+    psi: Vector3<T>,
+    k: CrvCoefficients<T>,
+}
+
+impl<T: RealField + Copy> CrvOperators<T> {
+    /// The operators of ψ (rad).
+    pub fn new(psi: &Vector3<T>) -> Self {
+        Self { psi: *psi, k: coefficients(psi.norm_squared()) }
+    }
+
+    /// `C v = v + a ψ × v + b ψ × (ψ × v)`.
+    pub fn rotate(&self, v: &Vector3<T>) -> Vector3<T> {
+        let pv = self.psi.cross(v);
+        v + pv * self.k.a + self.psi.cross(&pv) * self.k.b
+    }
+
+    /// `Cᵀ v = v − a ψ × v + b ψ × (ψ × v)`.
+    pub fn rotate_transpose(&self, v: &Vector3<T>) -> Vector3<T> {
+        let pv = self.psi.cross(v);
+        v - pv * self.k.a + self.psi.cross(&pv) * self.k.b
+    }
+
+    /// `T v = v − b ψ × v + c ψ × (ψ × v)`.
+    pub fn tangent(&self, v: &Vector3<T>) -> Vector3<T> {
+        let pv = self.psi.cross(v);
+        v - pv * self.k.b + self.psi.cross(&pv) * self.k.c
+    }
+
+    /// `Tᵀ v = v + b ψ × v + c ψ × (ψ × v)`.
+    pub fn tangent_transpose(&self, v: &Vector3<T>) -> Vector3<T> {
+        let pv = self.psi.cross(v);
+        v + pv * self.k.b + self.psi.cross(&pv) * self.k.c
+    }
+
+    /// `D(ψ, a) w` with `D(ψ, a) = ∂(T(ψ) a)/∂ψ` (see [`tangent_derivative`]).
+    pub fn tangent_derivative_apply(&self, a: &Vector3<T>, w: &Vector3<T>) -> Vector3<T> {
+        let two = c::<T>(2.0);
+        let p = &self.psi;
+        let pa = p.cross(a);
+        let ppa = p.cross(&pa);
+        let pw = p.dot(w);
+        a.cross(w) * self.k.b - pa * (two * self.k.db_dx * pw)
+            + (w * p.dot(a) + p * a.dot(w) - a * (two * pw)) * self.k.c
+            + ppa * (two * self.k.dc_dx * pw)
+    }
+
+    /// `D(ψ, a)ᵀ m`.
+    pub fn tangent_derivative_transpose_apply(&self, a: &Vector3<T>, m: &Vector3<T>) -> Vector3<T> {
+        let two = c::<T>(2.0);
+        let p = &self.psi;
+        let pa = p.cross(a);
+        let ppa = p.cross(&pa);
+        m.cross(a) * self.k.b - p * (two * self.k.db_dx * pa.dot(m))
+            + (m * p.dot(a) + a * p.dot(m) - p * (two * a.dot(m))) * self.k.c
+            + p * (two * self.k.dc_dx * ppa.dot(m))
+    }
+}
+
 /// The CRV of a rotation matrix (f64), with |ψ| ≤ π. Goes through the quaternion, which
 /// is well conditioned for every angle.
 pub fn rotation_to_crv(rot: &Matrix3<f64>) -> Vector3<f64> {
@@ -340,6 +403,21 @@ mod tests {
                 let fd = (tangent(&(psi + e)) * v - tangent(&(psi - e)) * v) / 2e-6;
                 assert!((d.column(k) - fd).norm() < 1e-8, "{psi:?} col {k}");
             }
+        }
+    }
+
+    #[test]
+    fn vector_operators_match_the_matrices() {
+        let (v, w) = (Vector3::new(0.7, 0.2, -0.5), Vector3::new(-0.3, 1.1, 0.4));
+        for psi in sample_crvs() {
+            let ops = CrvOperators::new(&psi);
+            let (r, t, d) = (crv_to_rotation(&psi), tangent(&psi), tangent_derivative(&psi, &v));
+            assert!((ops.rotate(&w) - r * w).norm() < 1e-14);
+            assert!((ops.rotate_transpose(&w) - r.transpose() * w).norm() < 1e-14);
+            assert!((ops.tangent(&w) - t * w).norm() < 1e-14);
+            assert!((ops.tangent_transpose(&w) - t.transpose() * w).norm() < 1e-14);
+            assert!((ops.tangent_derivative_apply(&v, &w) - d * w).norm() < 1e-13);
+            assert!((ops.tangent_derivative_transpose_apply(&v, &w) - d.transpose() * w).norm() < 1e-13);
         }
     }
 

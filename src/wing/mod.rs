@@ -188,7 +188,9 @@ impl WingDefinition {
         }
         for (name, v) in [("elastic_axis", self.elastic_axis), ("mass_axis", self.mass_axis)] {
             if !(0.0..=1.0).contains(&v) {
-                return Err(BeamError::InvalidModel(format!("{name} must be a chord fraction in [0, 1], got {v}")));
+                return Err(BeamError::InvalidModel(format!(
+                    "{name} must be a chord fraction in [0, 1], got {v}"
+                )));
             }
         }
         if self.elements == 0 {
