@@ -9,6 +9,7 @@
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
 
+pub mod atmosphere;
 pub mod beam;
 pub mod bench;
 pub mod cli;

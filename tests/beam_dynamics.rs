@@ -196,3 +196,39 @@ fn free_floating_spinning_beam_conserves_momenta() {
     assert!(dh1 < 1e-4 && dh2 < 1e-4);
     assert!(dh2 < dh1 && dp2 < dp1);
 }
+
+/// The side-slip slide: a stiff beam hinged about −y_A that may also slide along x_G, pushed
+/// along x_G at its tip, translates with a = F / M (x = ½ a t²) and does not roll.
+#[test]
+fn hinge_with_slide_translates_under_a_spanwise_force() {
+    let (l, m, f) = (4.0, 2.0, 5.0);
+    let section = Section::uniform(1e11, 1e11, 1e10, 1e10, 1e10, m, 0.05, Vector3::zeros());
+    let mut model =
+        BeamModel::straight(Vector3::zeros(), Vector3::new(l, 0.0, 0.0), 4, section, Vector3::y()).unwrap();
+    model.clamped = vec![0];
+    model.body = BodyDofs::hinge_slide(-Vector3::y(), Vector3::x());
+    let loads = [NodalLoad {
+        node: model.node_count() - 1,
+        force: Vector3::new(f, 0.0, 0.0),
+        moment: Vector3::zeros(),
+        frame: LoadFrame::Global,
+    }];
+    let mut state = BeamState::reference(&model);
+    let mut newmark = Newmark::new(&model, NewmarkSettings { damping: 0.0, ..Default::default() }).unwrap();
+    newmark.initialise(&model, &mut state, &at_rest_inputs(&loads)).unwrap();
+    let (dt, steps) = (0.01, 100);
+    for _ in 0..steps {
+        let r = newmark.step(&model, &mut state, dt, &at_rest_inputs(&loads)).unwrap();
+        assert_eq!(r.status, SolveStatus::Converged);
+    }
+    let t = dt * steps as f64;
+    let expected = 0.5 * f / model.total_mass() * t * t;
+    let err = (state.body.origin.x - expected).abs() / expected;
+    println!(
+        "slide: x = {:.6} m vs {expected:.6} m ({err:.1e}), roll {:.1e} rad",
+        state.body.origin.x,
+        state.body.attitude.to_crv().norm()
+    );
+    assert!(err < 1e-2);
+    assert!(state.body.attitude.to_crv().norm() < 1e-9);
+}

@@ -248,25 +248,3 @@ pub fn element_strain_energy(
         })
         .sum()
 }
-
-/// Absolute velocity (in A) and angular velocity (in B) of a section, and its kinetic energy
-/// per unit mass properties: returns the kinetic energy (J) of mass `mass` (with offset and
-/// inertia as in [`Section`]) at a point moving with the given kinematics.
-#[allow(clippy::too_many_arguments)]
-pub fn point_kinetic_energy(
-    pos: &Vector3<f64>,
-    crv: &Vector3<f64>,
-    vel: &Vector3<f64>,
-    crv_rate: &Vector3<f64>,
-    v_a: &Vector3<f64>,
-    omega_a: &Vector3<f64>,
-    mass: f64,
-    xi: &Vector3<f64>,
-    inertia: &Matrix3<f64>,
-) -> f64 {
-    let c = crv_to_rotation(crv);
-    let v_b = c.tr_mul(&(v_a + omega_a.cross(pos) + vel));
-    let omega = c.tr_mul(omega_a) + tangent(crv) * crv_rate;
-    let v_cg = v_b + omega.cross(xi);
-    0.5 * mass * v_cg.norm_squared() + 0.5 * omega.dot(&(inertia * omega))
-}
