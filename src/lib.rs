@@ -9,10 +9,11 @@
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
 
-pub mod bench;
 pub mod beam;
+pub mod bench;
 pub mod cli;
 pub mod math;
+pub mod uvlm;
 
 /// Library-level error for the glue code (benchmarks, CLI dispatch).
 #[derive(Debug, thiserror::Error)]
@@ -20,4 +21,7 @@ pub enum Error {
     /// A beam model or solver error.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// A UVLM model or solver error.
+    #[error(transparent)]
+    Uvlm(#[from] uvlm::UvlmError),
 }

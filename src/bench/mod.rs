@@ -4,6 +4,7 @@
 //! CLI on any machine; BENCHMARKS.md records their output with the machine and command.
 
 pub mod beam;
+pub mod uvlm;
 
 use std::fmt::Write as _;
 
@@ -12,6 +13,8 @@ use std::fmt::Write as _;
 pub enum BenchTarget {
     /// Beam Newton iteration and static solve of the hinged HALE wing.
     Beam,
+    /// UVLM Biot–Savart kernel throughput and one step of the paper's lattice.
+    Uvlm,
 }
 
 /// Named benchmark figures, in the order they were measured.
@@ -51,5 +54,6 @@ impl BenchReport {
 pub fn run(target: BenchTarget) -> Result<BenchReport, crate::Error> {
     match target {
         BenchTarget::Beam => beam::run(),
+        BenchTarget::Uvlm => uvlm::run(),
     }
 }

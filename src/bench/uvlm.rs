@@ -1,0 +1,143 @@
+//! UVLM benchmarks: Biot–Savart kernel throughput (one core and all cores) and one
+//! unsteady step of the paper's lattice (4 × 64 bound panels, 100 wake rows) with free
+//! and with prescribed wake.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use super::BenchReport;
+use crate::uvlm::biot_savart::{Segments, Targets, VelocitiesMut, induce};
+use crate::uvlm::{
+    ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace,
+    solve_steady, step,
+};
+
+/// Smallest wall time (s) of `reps` runs of `f`.
+fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps {
+        let t = Instant::now();
+        f();
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    best
+}
+
+/// Kernel throughput (million segment evaluations per second) on a wake-like sheet.
+fn kernel(parallel: bool) -> f64 {
+    let (ns, nt) = (13_000usize, 6_400usize);
+    let mut s = Segments::with_capacity(ns);
+    for k in 0..ns {
+        let x = (k % 65) as f64 * 0.5 - 16.0;
+        let y = -((k / 65) as f64) * 0.25;
+        s.push(
+            [x, y, 0.01 * (k as f64).sin()],
+            [x + 0.5, y, 0.0],
+            1.0 + 1e-3 * k as f64,
+        );
+    }
+    let tx: Vec<f64> = (0..nt).map(|k| (k % 64) as f64 * 0.5 - 15.9).collect();
+    let ty: Vec<f64> = (0..nt).map(|k| -((k / 64) as f64) * 0.25 - 0.1).collect();
+    let tz: Vec<f64> = (0..nt).map(|k| 0.05 * (k as f64).cos()).collect();
+    let (mut u, mut v, mut w) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
+    let t = best_of(5, || {
+        induce(
+            &s,
+            Targets {
+                x: &tx,
+                y: &ty,
+                z: &tz,
+            },
+            VelocitiesMut {
+                u: &mut u,
+                v: &mut v,
+                w: &mut w,
+            },
+            1e-4,
+            parallel,
+        );
+    });
+    std::hint::black_box(&u);
+    (ns * nt) as f64 / t / 1e6
+}
+
+/// Mean wall time (ms) of one step of the paper lattice.
+fn paper_step(free_wake: bool) -> Result<f64, crate::Error> {
+    let (m, n, rows) = (4usize, 64usize, 100usize);
+    let (speed, chord) = (25.0, 1.0);
+    let wing = RigidWing {
+        span: 32.0,
+        chord,
+        alpha: 4f64.to_radians(),
+        n_span: n,
+        cosine: false,
+        elastic_axis: 0.5,
+    };
+    let sections = wing.sections();
+    let cs = [
+        ControlSurfaceSpec {
+            station_start: 0,
+            station_end: 8,
+            hinge_fraction: 0.75,
+        },
+        ControlSurfaceSpec {
+            station_start: 56,
+            station_end: 64,
+            hinge_fraction: 0.75,
+        },
+    ];
+    let lat = Lattice::new(m, &sections, &cs)?;
+    let nv = (m + 1) * (n + 1);
+    let mut surface = vec![Vector3::zeros(); nv];
+    lat.surface_from_sections(&sections, &mut surface);
+    let vel = vec![Vector3::zeros(); nv];
+    let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+    let defl = [0.05, -0.05];
+    let rate = [0.0, 0.0];
+    let inputs = Inputs {
+        surface: &surface,
+        surface_velocity: &vel,
+        reference_points: &refs,
+        free_stream: Vector3::new(0.0, -speed, 0.0),
+        frame_angular_velocity: Vector3::zeros(),
+        deflection: &defl,
+        deflection_rate: &rate,
+        gust: None,
+        dt: chord / (m as f64 * speed),
+    };
+    let settings = UvlmSettings {
+        rho: 0.08891,
+        free_wake,
+        ..UvlmSettings::default()
+    };
+    let sol = solve_steady(&lat, &inputs, &settings)?;
+    let mut state = UvlmState::from_steady(&lat, &sol, &inputs, rows)?;
+    let mut ws = UvlmWorkspace::new(&lat, rows);
+    // First step factorises the AIC; then time steady-geometry steps.
+    step(&lat, &mut state, &inputs, &settings, &mut ws)?;
+    let reps = if free_wake { 10 } else { 40 };
+    let t = Instant::now();
+    for _ in 0..reps {
+        step(&lat, &mut state, &inputs, &settings, &mut ws)?;
+    }
+    Ok(t.elapsed().as_secs_f64() / reps as f64 * 1e3)
+}
+
+/// Run the UVLM benchmarks.
+pub fn run() -> Result<BenchReport, crate::Error> {
+    let mut r = BenchReport::default();
+    r.push(
+        "kernel_mevals_per_s_1core",
+        kernel(false),
+        "M segment evaluations/s",
+    );
+    r.push(
+        "kernel_mevals_per_s_all",
+        kernel(true),
+        "M segment evaluations/s",
+    );
+    r.push("free_wake_step_ms", paper_step(true)?, "ms");
+    r.push("prescribed_wake_step_ms", paper_step(false)?, "ms");
+    Ok(r)
+}

@@ -1,0 +1,233 @@
+//! Aerodynamic forces: the Joukowski theorem on every bound segment with the local
+//! velocity (free stream, gust, body motion and all induced velocities at the segment
+//! midpoint), plus the unsteady term ρ A n dΓ/dt on each panel (Simpson, Palacios & Murua,
+//! AIAA J. 51(7), 2013, eqs. 9–12). Segment forces go half to each end vertex, the unsteady
+//! term a quarter to each ring vertex; vertex forces are then reduced to forces and
+//! moments about each station's reference point.
+
+use nalgebra::Vector3;
+
+use super::biot_savart::{Segments, Targets, VelocitiesMut, induce};
+use super::lattice::Lattice;
+use super::panels::BoundGeometry;
+
+/// Forces in the lattice's frame (N, N m).
+#[derive(Debug, Clone, Default)]
+pub struct AeroForces {
+    /// Force on each active panel, index `i · N + k` (chordwise row i, interval k) (N).
+    pub panel: Vec<Vector3<f64>>,
+    /// Resultant force on each station, length N + 1 (N).
+    pub station_force: Vec<Vector3<f64>>,
+    /// Resultant moment about each station's reference point (N m).
+    pub station_moment: Vec<Vector3<f64>>,
+    /// Total force (N).
+    pub total_force: Vector3<f64>,
+    /// Total moment about the frame origin (N m).
+    pub total_moment: Vector3<f64>,
+}
+
+impl AeroForces {
+    /// Zeroed storage for `lat`.
+    pub fn new(lat: &Lattice) -> Self {
+        Self {
+            panel: vec![Vector3::zeros(); lat.n_active()],
+            station_force: vec![Vector3::zeros(); lat.n_stations],
+            station_moment: vec![Vector3::zeros(); lat.n_stations],
+            total_force: Vector3::zeros(),
+            total_moment: Vector3::zeros(),
+        }
+    }
+}
+
+/// Scratch for the force evaluation, sized once per lattice.
+#[derive(Debug, Clone)]
+pub struct ForceWorkspace {
+    /// Bound-edge midpoints, SoA (m).
+    pub mx: Vec<f64>,
+    my: Vec<f64>,
+    mz: Vec<f64>,
+    /// Induced velocity at the midpoints (m/s).
+    mu: Vec<f64>,
+    mv: Vec<f64>,
+    mw: Vec<f64>,
+    /// Vertex forces on the ring vertices `(M + 1) × (C + 1)` (N).
+    vertex: Vec<Vector3<f64>>,
+}
+
+impl ForceWorkspace {
+    /// Storage for `lat`.
+    pub fn new(lat: &Lattice) -> Self {
+        let ne = super::edges::edge_count(lat.m, lat.n_panel_columns());
+        let nv = (lat.m + 1) * lat.columns.len();
+        Self {
+            mx: vec![0.0; ne],
+            my: vec![0.0; ne],
+            mz: vec![0.0; ne],
+            mu: vec![0.0; ne],
+            mv: vec![0.0; ne],
+            mw: vec![0.0; ne],
+            vertex: vec![Vector3::zeros(); nv],
+        }
+    }
+}
+
+/// Everything the force evaluation reads.
+pub struct ForceInputs<'a> {
+    /// Air density (kg/m³).
+    pub rho: f64,
+    /// Bound ring circulations, column-expanded `M × C` (m²/s).
+    pub gamma: &'a [f64],
+    /// Circulation of the first wake row, length C (m²/s); zero for none.
+    pub gamma_wake0: &'a [f64],
+    /// dΓ/dt per active panel (m²/s²), or `None` (steady).
+    pub gamma_dot: Option<&'a [f64]>,
+    /// All vortex segments (bound and wake) inducing velocity on the bound segments.
+    pub sources: &'a Segments,
+    /// Air velocity at a point (m/s): free stream, frame rotation, gust.
+    pub air: &'a (dyn Fn(&Vector3<f64>) -> Vector3<f64> + Sync),
+    /// Station reference points, length N + 1 (m).
+    pub reference_points: &'a [Vector3<f64>],
+    /// Core radius (m).
+    pub core_radius: f64,
+    /// Run the kernel in parallel.
+    pub parallel: bool,
+}
+
+/// Visit the bound edges in a fixed order: `(i0, c0, i1, c1)` ring-vertex indices.
+fn for_each_bound_edge(m: usize, nc: usize, mut f: impl FnMut(usize, usize, usize, usize)) {
+    for i in 0..=m {
+        for j in 0..nc {
+            f(i, j, i, j + 1);
+        }
+        if i == m {
+            break;
+        }
+        for j in 0..=nc {
+            f(i, j, i + 1, j);
+        }
+    }
+}
+
+/// Evaluate the forces into `out`.
+pub fn evaluate(
+    lat: &Lattice,
+    geo: &BoundGeometry,
+    inp: &ForceInputs<'_>,
+    ws: &mut ForceWorkspace,
+    out: &mut AeroForces,
+) {
+    let m = lat.m;
+    let nc = lat.n_panel_columns();
+    let nvc = nc + 1;
+    let n = lat.n_stations - 1;
+    let ring = &geo.ring;
+    let mut e = 0;
+    for_each_bound_edge(m, nc, |i0, c0, i1, c1| {
+        let mid = (ring[i0 * nvc + c0] + ring[i1 * nvc + c1]) * 0.5;
+        ws.mx[e] = mid.x;
+        ws.my[e] = mid.y;
+        ws.mz[e] = mid.z;
+        e += 1;
+    });
+    ws.mu.fill(0.0);
+    ws.mv.fill(0.0);
+    ws.mw.fill(0.0);
+    induce(
+        inp.sources,
+        Targets {
+            x: &ws.mx,
+            y: &ws.my,
+            z: &ws.mz,
+        },
+        VelocitiesMut {
+            u: &mut ws.mu,
+            v: &mut ws.mv,
+            w: &mut ws.mw,
+        },
+        inp.core_radius,
+        inp.parallel,
+    );
+    for p in out.panel.iter_mut() {
+        *p = Vector3::zeros();
+    }
+    for v in ws.vertex.iter_mut() {
+        *v = Vector3::zeros();
+    }
+    let g = |i: usize, j: usize| inp.gamma[i * nc + j];
+    let unknown = |i: usize, pc: usize| lat.panel_interval[pc].map(|k| i * n + k);
+    let mut e = 0;
+    let rho = inp.rho;
+    for_each_bound_edge(m, nc, |i0, c0, i1, c1| {
+        let a = ring[i0 * nvc + c0];
+        let b = ring[i1 * nvc + c1];
+        let mid = (a + b) * 0.5;
+        let body = (geo.ring_vel[i0 * nvc + c0] + geo.ring_vel[i1 * nvc + c1]) * 0.5;
+        let vel = (inp.air)(&mid) + Vector3::new(ws.mu[e], ws.mv[e], ws.mw[e]) - body;
+        e += 1;
+        let jk = vel.cross(&(b - a)) * rho;
+        // (panel unknown, signed circulation it contributes to this edge)
+        let mut net = 0.0;
+        let mut add = |u: Option<usize>, gam: f64, net: &mut f64| {
+            *net += gam;
+            if let Some(u) = u {
+                out.panel[u] += jk * gam;
+            }
+        };
+        if i0 == i1 {
+            // spanwise edge at vertex row i0, panel column c0
+            if i0 < m {
+                add(unknown(i0, c0), g(i0, c0), &mut net);
+            }
+            if i0 > 0 {
+                add(unknown(i0 - 1, c0), -g(i0 - 1, c0), &mut net);
+            }
+            if i0 == m {
+                // the first wake ring's leading edge lies on the trailing-edge segment
+                add(unknown(m - 1, c0), inp.gamma_wake0[c0], &mut net);
+            }
+        } else {
+            if c0 > 0 {
+                add(unknown(i0, c0 - 1), g(i0, c0 - 1), &mut net);
+            }
+            if c0 < nc {
+                add(unknown(i0, c0), -g(i0, c0), &mut net);
+            }
+        }
+        let f = jk * net;
+        ws.vertex[i0 * nvc + c0] += f * 0.5;
+        ws.vertex[i1 * nvc + c1] += f * 0.5;
+    });
+    if let Some(gd) = inp.gamma_dot {
+        for i in 0..m {
+            for pc in 0..nc {
+                let Some(u) = unknown(i, pc) else { continue };
+                let f = geo.normal[u] * (rho * geo.area[u] * gd[u]);
+                out.panel[u] += f;
+                for (ii, cc) in [(i, pc), (i, pc + 1), (i + 1, pc), (i + 1, pc + 1)] {
+                    ws.vertex[ii * nvc + cc] += f * 0.25;
+                }
+            }
+        }
+    }
+    for (f, mo) in out
+        .station_force
+        .iter_mut()
+        .zip(out.station_moment.iter_mut())
+    {
+        *f = Vector3::zeros();
+        *mo = Vector3::zeros();
+    }
+    out.total_force = Vector3::zeros();
+    out.total_moment = Vector3::zeros();
+    for i in 0..=m {
+        for (c, col) in lat.columns.iter().enumerate() {
+            let f = ws.vertex[i * nvc + c];
+            let r = ring[i * nvc + c];
+            let j = col.station;
+            out.station_force[j] += f;
+            out.station_moment[j] += (r - inp.reference_points[j]).cross(&f);
+            out.total_force += f;
+            out.total_moment += r.cross(&f);
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! Lattice topology and geometry: M chordwise × N spanwise panels generated from the
+//! wing's (possibly deformed) beam geometry, one section per beam node (station).
+//!
+//! Spanwise panel edges lie at the stations (one panel per station interval). Chordwise
+//! edges are uniform in front of and behind the hinge line, so that the hinge is a panel
+//! edge. At a station where a control surface ends (and which is not a wing tip), the
+//! vertex column is doubled behind the hinge: the deflected and the undeflected panels
+//! each keep their own side edge, and the zero-width "sliver" panel column between them
+//! carries no circulation (inactive). The control surface therefore spans exactly the
+//! stations asked for. Vortex rings and collocation points are built by
+//! [`crate::uvlm::panels`].
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::UvlmError;
+
+/// One spanwise station (beam node) of the wing, in the frame the lattice lives in (A or G).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    /// Reference (elastic-axis) point (m).
+    pub position: Vector3<f64>,
+    /// Columns: local span axis, chord axis from trailing to leading edge, upward normal.
+    pub axes: Matrix3<f64>,
+    /// Chord (m).
+    pub chord: f64,
+    /// Elastic-axis position as a chord fraction from the leading edge (–).
+    pub elastic_axis: f64,
+}
+
+impl Section {
+    /// Leading-edge point `ref + ea·c·e1` (m).
+    pub fn leading_edge(&self) -> Vector3<f64> {
+        self.position + self.axes.column(1) * (self.elastic_axis * self.chord)
+    }
+
+    /// Trailing-edge point `ref − (1 − ea)·c·e1` (m).
+    pub fn trailing_edge(&self) -> Vector3<f64> {
+        self.position - self.axes.column(1) * ((1.0 - self.elastic_axis) * self.chord)
+    }
+}
+
+/// A trailing-edge control surface between two stations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlSurfaceSpec {
+    /// First station of the surface (its inboard or left edge).
+    pub station_start: usize,
+    /// Last station (> `station_start`).
+    pub station_end: usize,
+    /// Hinge line as a chord fraction from the leading edge, in (0, 1); all control
+    /// surfaces of a lattice share one hinge fraction.
+    pub hinge_fraction: f64,
+}
+
+/// A vertex column of the lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct VertexColumn {
+    /// Station whose section generates this column.
+    pub station: usize,
+    /// Control surface whose deflection moves the vertices behind the hinge.
+    pub surface: Option<usize>,
+}
+
+/// Lattice topology (independent of the deformation).
+#[derive(Debug, Clone)]
+pub struct Lattice {
+    /// Chordwise panels M.
+    pub m: usize,
+    /// Number of stations N + 1.
+    pub n_stations: usize,
+    /// Chordwise vertex fractions from the leading edge, length M + 1 (0 … 1).
+    pub chord_fractions: Vec<f64>,
+    /// Vertex row of the hinge line (rows after it rotate), if there are control surfaces.
+    pub hinge_row: Option<usize>,
+    /// Vertex columns, length C + 1 ≥ N + 1.
+    pub columns: Vec<VertexColumn>,
+    /// For each panel column (length C): the station interval it covers, `None` for an
+    /// inactive sliver.
+    pub panel_interval: Vec<Option<usize>>,
+    /// The control surfaces.
+    pub control_surfaces: Vec<ControlSurfaceSpec>,
+    /// +1 if the panel normal `(s × e1)` built from increasing columns points along the
+    /// sections' upward normal, −1 otherwise (set from the reference sections).
+    pub normal_sign: f64,
+}
+
+impl Lattice {
+    /// Build the topology for `n_stations` stations and `m` chordwise panels.
+    ///
+    /// `reference` gives the sections used to orient control-surface rotations (their
+    /// upward normals); any configuration of the same wing will do.
+    pub fn new(
+        m: usize,
+        reference: &[Section],
+        control_surfaces: &[ControlSurfaceSpec],
+    ) -> Result<Self, UvlmError> {
+        let n_stations = reference.len();
+        if m == 0 || n_stations < 2 {
+            return Err(UvlmError::InvalidLattice(
+                "need m ≥ 1 and at least two stations".into(),
+            ));
+        }
+        let mut hinge: Option<f64> = None;
+        for cs in control_surfaces {
+            if cs.station_start >= cs.station_end || cs.station_end >= n_stations {
+                return Err(UvlmError::InvalidLattice(format!(
+                    "control surface stations {}..{} out of range",
+                    cs.station_start, cs.station_end
+                )));
+            }
+            if !(cs.hinge_fraction > 0.0 && cs.hinge_fraction < 1.0) {
+                return Err(UvlmError::InvalidLattice(
+                    "hinge fraction not in (0, 1)".into(),
+                ));
+            }
+            if let Some(h) = hinge
+                && (h - cs.hinge_fraction).abs() > 1e-12
+            {
+                return Err(UvlmError::InvalidLattice(
+                    "all control surfaces must share one hinge fraction".into(),
+                ));
+            }
+            hinge = Some(cs.hinge_fraction);
+        }
+        let (chord_fractions, hinge_row) = match hinge {
+            None => ((0..=m).map(|i| i as f64 / m as f64).collect(), None),
+            Some(h) => {
+                if m < 2 {
+                    return Err(UvlmError::InvalidLattice(
+                        "control surfaces need m ≥ 2 chordwise panels".into(),
+                    ));
+                }
+                let front = ((m as f64 * h).round() as usize).clamp(1, m - 1);
+                let back = m - front;
+                let mut f: Vec<f64> = (0..=front).map(|i| h * i as f64 / front as f64).collect();
+                f.extend((1..=back).map(|i| h + (1.0 - h) * i as f64 / back as f64));
+                (f, Some(front))
+            }
+        };
+        // Control surface of each station interval.
+        let mut interval_cs: Vec<Option<usize>> = vec![None; n_stations - 1];
+        for (k, cs) in control_surfaces.iter().enumerate() {
+            for slot in &mut interval_cs[cs.station_start..cs.station_end] {
+                if slot.is_some() {
+                    return Err(UvlmError::InvalidLattice("control surfaces overlap".into()));
+                }
+                *slot = Some(k);
+            }
+        }
+        let mut columns = Vec::with_capacity(n_stations + 2 * control_surfaces.len());
+        let mut panel_interval = Vec::with_capacity(n_stations + 2 * control_surfaces.len());
+        for j in 0..n_stations {
+            let left = if j > 0 { interval_cs[j - 1] } else { None };
+            let right = if j + 1 < n_stations {
+                interval_cs[j]
+            } else {
+                None
+            };
+            if j == 0 {
+                columns.push(VertexColumn {
+                    station: j,
+                    surface: right,
+                });
+            } else if j + 1 == n_stations || left == right {
+                columns.push(VertexColumn {
+                    station: j,
+                    surface: left,
+                });
+                panel_interval.push(Some(j - 1));
+            } else {
+                // A control-surface end inside the span: double the column.
+                columns.push(VertexColumn {
+                    station: j,
+                    surface: left,
+                });
+                panel_interval.push(Some(j - 1));
+                columns.push(VertexColumn {
+                    station: j,
+                    surface: right,
+                });
+                panel_interval.push(None);
+            }
+        }
+        let normal_sign = {
+            let a = &reference[0];
+            let b = &reference[n_stations - 1];
+            let s = b.position - a.position;
+            let e1 = a.axes.column(1) + b.axes.column(1);
+            let e2 = a.axes.column(2) + b.axes.column(2);
+            if s.cross(&e1).dot(&e2) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            }
+        };
+        Ok(Self {
+            m,
+            n_stations,
+            chord_fractions,
+            hinge_row,
+            columns,
+            panel_interval,
+            control_surfaces: control_surfaces.to_vec(),
+            normal_sign,
+        })
+    }
+
+    /// Number of panel columns C (including inactive slivers).
+    pub fn n_panel_columns(&self) -> usize {
+        self.columns.len() - 1
+    }
+
+    /// Number of active (unknown) bound panels, M × N.
+    pub fn n_active(&self) -> usize {
+        self.m * (self.n_stations - 1)
+    }
+
+    /// Undeflected surface vertices at the stations, row-major `(M + 1) × (N + 1)`:
+    /// `out[i * (N + 1) + j]` is chordwise vertex `i` (0 = leading edge) of station `j` (m).
+    pub fn surface_from_sections(&self, sections: &[Section], out: &mut [Vector3<f64>]) {
+        let ns = self.n_stations;
+        assert_eq!(sections.len(), ns, "one section per station");
+        assert_eq!(out.len(), (self.m + 1) * ns, "surface grid size");
+        for (j, s) in sections.iter().enumerate() {
+            let le = s.leading_edge();
+            let te = s.trailing_edge();
+            for (i, f) in self.chord_fractions.iter().enumerate() {
+                out[i * ns + j] = le + (te - le) * *f;
+            }
+        }
+    }
+
+    /// Surface vertex velocities (m/s) from rigid section motion: reference-point velocity
+    /// `vel[j]` (m/s) and section angular velocity `omega[j]` (rad/s), same layout as
+    /// [`Lattice::surface_from_sections`].
+    pub fn surface_velocities_from_sections(
+        &self,
+        sections: &[Section],
+        vel: &[Vector3<f64>],
+        omega: &[Vector3<f64>],
+        out: &mut [Vector3<f64>],
+    ) {
+        let ns = self.n_stations;
+        assert!(sections.len() == ns && vel.len() == ns && omega.len() == ns);
+        assert_eq!(out.len(), (self.m + 1) * ns, "surface grid size");
+        for (j, s) in sections.iter().enumerate() {
+            let le = s.leading_edge();
+            let te = s.trailing_edge();
+            for (i, f) in self.chord_fractions.iter().enumerate() {
+                let p = le + (te - le) * *f;
+                out[i * ns + j] = vel[j] + omega[j].cross(&(p - s.position));
+            }
+        }
+    }
+}
+
+/// A rigid, straight, untwisted rectangular wing for tests and benchmarks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidWing {
+    /// Span (m), along G x, centred at x = 0 (full span) or from 0 (semi-span).
+    pub span: f64,
+    /// Chord (m).
+    pub chord: f64,
+    /// Angle of attack (rad), nose up about x.
+    pub alpha: f64,
+    /// Spanwise panels N.
+    pub n_span: usize,
+    /// Cosine spanwise spacing (finer at the tips) instead of uniform.
+    pub cosine: bool,
+    /// Elastic axis as chord fraction from the leading edge.
+    pub elastic_axis: f64,
+}
+
+impl RigidWing {
+    /// Full-span wing of aspect ratio `ar` (span = ar·chord).
+    pub fn with_aspect_ratio(ar: f64, chord: f64, alpha: f64, n_span: usize, cosine: bool) -> Self {
+        Self {
+            span: ar * chord,
+            chord,
+            alpha,
+            n_span,
+            cosine,
+            elastic_axis: 0.25,
+        }
+    }
+
+    /// Sections from the left tip (x = −span/2) to the right tip, reference points on the
+    /// elastic axis at z = 0 (the plate is pitched about it).
+    pub fn sections(&self) -> Vec<Section> {
+        let (s, c) = self.alpha.sin_cos();
+        let axes = Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c);
+        (0..=self.n_span)
+            .map(|j| {
+                let t = j as f64 / self.n_span as f64;
+                let eta = if self.cosine {
+                    -0.5 * (std::f64::consts::PI * t).cos()
+                } else {
+                    t - 0.5
+                };
+                Section {
+                    position: Vector3::new(eta * self.span, 0.0, 0.0),
+                    axes,
+                    chord: self.chord,
+                    elastic_axis: self.elastic_axis,
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hinge_is_a_chordwise_edge_and_ends_are_doubled() {
+        let w = RigidWing::with_aspect_ratio(8.0, 1.0, 0.0, 8, false);
+        let cs = ControlSurfaceSpec {
+            station_start: 2,
+            station_end: 5,
+            hinge_fraction: 0.75,
+        };
+        let lat = Lattice::new(4, &w.sections(), &[cs]).unwrap();
+        assert_eq!(lat.hinge_row, Some(3));
+        assert!((lat.chord_fractions[3] - 0.75).abs() < 1e-15);
+        assert_eq!(lat.columns.len(), 9 + 2);
+        assert_eq!(lat.n_panel_columns(), 10);
+        assert_eq!(lat.panel_interval.iter().filter(|p| p.is_none()).count(), 2);
+        assert_eq!(lat.normal_sign, 1.0);
+        // Columns at station 2: left undeflected, right deflected.
+        let st2: Vec<_> = lat.columns.iter().filter(|c| c.station == 2).collect();
+        assert_eq!(st2.len(), 2);
+        assert_eq!(st2[0].surface, None);
+        assert_eq!(st2[1].surface, Some(0));
+    }
+}

@@ -1,0 +1,140 @@
+//! Unsteady vortex lattice method (the paper's eq. 3; Murua, Palacios & Graham 2012):
+//! vortex-ring lattice generated from the beam geometry, a fast segment-based Biot–Savart
+//! kernel, steady and unsteady solutions with prescribed or free wake, trailing-edge
+//! control surfaces, and Joukowski + unsteady forces reduced to nodal loads.
+//!
+//! Data flow of one unsteady step (see [`unsteady::step`]):
+//! wake convection → shedding → bound geometry (with deflections) → AIC (refactorised when
+//! the geometry moves) → non-penetration solve → forces.
+
+pub mod aic;
+pub mod biot_savart;
+pub mod control_surface;
+pub mod edges;
+pub mod forces;
+pub mod lattice;
+pub mod panels;
+pub mod steady;
+pub mod unsteady;
+pub mod wake;
+
+pub use forces::AeroForces;
+pub use lattice::{ControlSurfaceSpec, Lattice, RigidWing, Section};
+pub use steady::{SteadySolution, solve_steady};
+pub use unsteady::{UvlmState, UvlmWorkspace, step};
+
+use nalgebra::Vector3;
+
+/// Errors of the UVLM.
+#[derive(Debug, thiserror::Error)]
+pub enum UvlmError {
+    /// The lattice description is inconsistent.
+    #[error("invalid lattice: {0}")]
+    InvalidLattice(String),
+    /// Input arrays do not match the lattice.
+    #[error("input size mismatch: {0}")]
+    InputSize(String),
+    /// The AIC matrix is singular (degenerate panels).
+    #[error("singular AIC matrix")]
+    SingularAic,
+}
+
+/// UVLM settings (one struct; defaults in [`UvlmSettings::default`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvlmSettings {
+    /// Air density (kg/m³). Default 1.225.
+    pub rho: f64,
+    /// Absolute vortex core radius δ of the smooth core (m). Default 1e-4.
+    pub core_radius: f64,
+    /// Convect the wake with the local velocity (free wake) instead of the free stream
+    /// plus frame motion (prescribed wake). Default false.
+    pub free_wake: bool,
+    /// Length of the frozen wake of the steady solution, as a multiple of the lattice's
+    /// largest dimension (–). Default 1000.
+    pub steady_wake_factor: f64,
+    /// Run the Biot–Savart kernel on the rayon pool. Default true.
+    pub parallel: bool,
+}
+
+impl Default for UvlmSettings {
+    fn default() -> Self {
+        Self {
+            rho: 1.225,
+            core_radius: 1e-4,
+            free_wake: false,
+            steady_wake_factor: 1000.0,
+            parallel: true,
+        }
+    }
+}
+
+/// Additional air velocity field (m/s) at a point (m) and time (s), in the lattice frame.
+pub type GustFn<'a> = &'a (dyn Fn(&Vector3<f64>, f64) -> Vector3<f64> + Sync);
+
+/// Inputs of one steady solution or unsteady step, in the lattice's frame.
+#[derive(Clone, Copy)]
+pub struct Inputs<'a> {
+    /// Undeflected surface vertices at the stations, `(M + 1) × (N + 1)` row-major (row 0 =
+    /// leading edge), from [`Lattice::surface_from_sections`] (m).
+    pub surface: &'a [Vector3<f64>],
+    /// Their velocities relative to the frame (body/structural motion) (m/s).
+    pub surface_velocity: &'a [Vector3<f64>],
+    /// Station reference points (beam nodes), length N + 1 (m).
+    pub reference_points: &'a [Vector3<f64>],
+    /// Velocity of the undisturbed air relative to the frame's origin (m/s); for a wing
+    /// flying forward along +y it is (0, −U, 0).
+    pub free_stream: Vector3<f64>,
+    /// Angular velocity of the frame relative to the air (rad/s): the air velocity seen at
+    /// `p` gains `−ω × p`.
+    pub frame_angular_velocity: Vector3<f64>,
+    /// Control-surface deflections, one per [`ControlSurfaceSpec`] (rad, + = TE down).
+    pub deflection: &'a [f64],
+    /// Their rates (rad/s).
+    pub deflection_rate: &'a [f64],
+    /// Optional gust velocity field `(p, t)`.
+    pub gust: Option<GustFn<'a>>,
+    /// Time step of the unsteady step (s); ignored by the steady solution.
+    pub dt: f64,
+}
+
+impl Inputs<'_> {
+    /// Air velocity (m/s) at `p` (m) and time `t` (s), without gust.
+    #[inline]
+    pub fn air_no_gust(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.free_stream - self.frame_angular_velocity.cross(p)
+    }
+
+    /// Air velocity (m/s) at `p` (m) and time `t` (s).
+    #[inline]
+    pub fn air(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        let mut v = self.air_no_gust(p);
+        if let Some(g) = self.gust {
+            v += g(p, t);
+        }
+        v
+    }
+
+    /// Check the array sizes against `lat`.
+    pub fn check(&self, lat: &Lattice) -> Result<(), UvlmError> {
+        let nv = (lat.m + 1) * lat.n_stations;
+        if self.surface.len() != nv || self.surface_velocity.len() != nv {
+            return Err(UvlmError::InputSize(format!(
+                "surface grid needs {nv} vertices, got {} and {}",
+                self.surface.len(),
+                self.surface_velocity.len()
+            )));
+        }
+        if self.reference_points.len() != lat.n_stations {
+            return Err(UvlmError::InputSize(
+                "one reference point per station".into(),
+            ));
+        }
+        let ncs = lat.control_surfaces.len();
+        if self.deflection.len() != ncs || self.deflection_rate.len() != ncs {
+            return Err(UvlmError::InputSize(format!(
+                "{ncs} control surfaces need {ncs} deflections and rates"
+            )));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,180 @@
+//! Bound-panel geometry of one configuration: column-expanded surface grid, vortex rings a
+//! quarter panel aft of each panel's leading edge, collocation points at three quarters
+//! of the panel chord (mid-span), unit normals and areas (Katz & Plotkin 2001, §12.3).
+
+use nalgebra::Vector3;
+
+use super::control_surface::deflect;
+use super::lattice::Lattice;
+
+/// A grid of vertices, structure of arrays, row-major `rows × cols` (m).
+#[derive(Debug, Clone, Default)]
+pub struct VertexGrid {
+    /// Vertex rows.
+    pub rows: usize,
+    /// Vertex columns.
+    pub cols: usize,
+    /// x coordinates, length `rows · cols` (m).
+    pub x: Vec<f64>,
+    /// y coordinates (m).
+    pub y: Vec<f64>,
+    /// z coordinates (m).
+    pub z: Vec<f64>,
+}
+
+impl VertexGrid {
+    /// Zero grid of `rows × cols`.
+    pub fn new(rows: usize, cols: usize) -> Self {
+        let n = rows * cols;
+        Self {
+            rows,
+            cols,
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            z: vec![0.0; n],
+        }
+    }
+
+    /// Vertex `(i, j)` as an array (m).
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> [f64; 3] {
+        let k = i * self.cols + j;
+        [self.x[k], self.y[k], self.z[k]]
+    }
+
+    /// Vertex `(i, j)` as a vector (m).
+    #[inline]
+    pub fn vec(&self, i: usize, j: usize) -> Vector3<f64> {
+        Vector3::from(self.get(i, j))
+    }
+
+    /// Set vertex `(i, j)` (m).
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, p: &Vector3<f64>) {
+        let k = i * self.cols + j;
+        self.x[k] = p.x;
+        self.y[k] = p.y;
+        self.z[k] = p.z;
+    }
+}
+
+/// Geometry of the bound lattice in one configuration, sized once per lattice.
+#[derive(Debug, Clone)]
+pub struct BoundGeometry {
+    /// Column-expanded, deflected surface vertices `(M + 1) × (C + 1)` (m).
+    pub surface: Vec<Vector3<f64>>,
+    /// Their velocities (m/s).
+    pub surface_vel: Vec<Vector3<f64>>,
+    /// Vortex-ring vertices `(M + 1) × (C + 1)` (m); row M is the wake's first row.
+    pub ring: Vec<Vector3<f64>>,
+    /// Ring vertex velocities (m/s).
+    pub ring_vel: Vec<Vector3<f64>>,
+    /// Collocation points of the active panels, unknown order `i · N + k` (m), SoA.
+    pub cx: Vec<f64>,
+    /// Collocation y (m).
+    pub cy: Vec<f64>,
+    /// Collocation z (m).
+    pub cz: Vec<f64>,
+    /// Collocation-point velocities (m/s).
+    pub colloc_vel: Vec<Vector3<f64>>,
+    /// Unit normals of the active panels.
+    pub normal: Vec<Vector3<f64>>,
+    /// Areas of the active panels (m²).
+    pub area: Vec<f64>,
+}
+
+impl BoundGeometry {
+    /// Storage for `lat`.
+    pub fn new(lat: &Lattice) -> Self {
+        let nv = (lat.m + 1) * lat.columns.len();
+        let na = lat.n_active();
+        Self {
+            surface: vec![Vector3::zeros(); nv],
+            surface_vel: vec![Vector3::zeros(); nv],
+            ring: vec![Vector3::zeros(); nv],
+            ring_vel: vec![Vector3::zeros(); nv],
+            cx: vec![0.0; na],
+            cy: vec![0.0; na],
+            cz: vec![0.0; na],
+            colloc_vel: vec![Vector3::zeros(); na],
+            normal: vec![Vector3::zeros(); na],
+            area: vec![0.0; na],
+        }
+    }
+
+    /// Rebuild from the undeflected surface at the stations (`(M + 1) × (N + 1)`, m and
+    /// m/s) and the control-surface deflections (rad) and rates (rad/s).
+    pub fn update(
+        &mut self,
+        lat: &Lattice,
+        station_pos: &[Vector3<f64>],
+        station_vel: &[Vector3<f64>],
+        beta: &[f64],
+        beta_dot: &[f64],
+    ) {
+        let m = lat.m;
+        let ns = lat.n_stations;
+        let nc = lat.columns.len();
+        for i in 0..=m {
+            for (c, col) in lat.columns.iter().enumerate() {
+                self.surface[i * nc + c] = station_pos[i * ns + col.station];
+                self.surface_vel[i * nc + c] = station_vel[i * ns + col.station];
+            }
+        }
+        deflect(
+            lat,
+            station_pos,
+            &mut self.surface,
+            &mut self.surface_vel,
+            beta,
+            beta_dot,
+        );
+        // Rings: a quarter panel aft; the last row a quarter of the last panel behind the TE.
+        for c in 0..nc {
+            for i in 0..=m {
+                let (i0, i1, f) = if i < m {
+                    (i, i + 1, 0.25)
+                } else {
+                    (m - 1, m, 1.25)
+                };
+                let p0 = self.surface[i0 * nc + c];
+                let p1 = self.surface[i1 * nc + c];
+                let v0 = self.surface_vel[i0 * nc + c];
+                let v1 = self.surface_vel[i1 * nc + c];
+                self.ring[i * nc + c] = p0 + (p1 - p0) * f;
+                self.ring_vel[i * nc + c] = v0 + (v1 - v0) * f;
+            }
+        }
+        let n = ns - 1;
+        for i in 0..m {
+            for (pc, iv) in lat.panel_interval.iter().enumerate() {
+                let Some(k) = *iv else { continue };
+                let u = i * n + k;
+                let p00 = self.surface[i * nc + pc];
+                let p01 = self.surface[i * nc + pc + 1];
+                let p10 = self.surface[(i + 1) * nc + pc];
+                let p11 = self.surface[(i + 1) * nc + pc + 1];
+                let q = ((p00 + (p10 - p00) * 0.75) + (p01 + (p11 - p01) * 0.75)) * 0.5;
+                self.cx[u] = q.x;
+                self.cy[u] = q.y;
+                self.cz[u] = q.z;
+                let w00 = self.surface_vel[i * nc + pc];
+                let w01 = self.surface_vel[i * nc + pc + 1];
+                let w10 = self.surface_vel[(i + 1) * nc + pc];
+                let w11 = self.surface_vel[(i + 1) * nc + pc + 1];
+                self.colloc_vel[u] =
+                    ((w00 + (w10 - w00) * 0.75) + (w01 + (w11 - w01) * 0.75)) * 0.5;
+                let d = (p11 - p00).cross(&(p01 - p10));
+                let dn = d.norm();
+                self.normal[u] = if dn > 0.0 { d / dn } else { Vector3::zeros() };
+                self.area[u] = 0.5 * dn;
+            }
+        }
+    }
+
+    /// Collocation point of unknown `u` (m).
+    #[inline]
+    pub fn colloc(&self, u: usize) -> Vector3<f64> {
+        Vector3::new(self.cx[u], self.cy[u], self.cz[u])
+    }
+}
