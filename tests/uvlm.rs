@@ -27,7 +27,6 @@ fn rigid(w: RigidWing, m: usize, cs: &[ControlSurfaceSpec]) -> Case {
     let refs = sections.iter().map(|s| s.position).collect();
     Case {
         lat,
-        sections,
         surface,
         vel: vec![Vector3::zeros(); nv],
         refs,
