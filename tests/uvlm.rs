@@ -1,7 +1,7 @@
 //! UVLM verification against analytical and published numbers (REFERENCES.md, "UVLM").
 
 use flexwing::uvlm::biot_savart::{
-    Segments, Targets, VelocitiesMut, induce, segment_velocity_reference,
+    Kernel, Segments, Targets, VelocitiesMut, induce_with, segment_velocity_reference,
 };
 use flexwing::uvlm::{
     ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace,
@@ -197,11 +197,18 @@ fn forces_invariant_to_rigid_translation() {
         worst = worst.max((fa.station_moment[j] - fb.station_moment[j]).norm() / scale);
     }
     worst = worst.max((fa.total_force - fb.total_force).norm() / scale);
+    assert!(
+        fa.total_force
+            .iter()
+            .chain(fb.total_force.iter())
+            .all(|x| x.is_finite())
+    );
     println!("translation: worst relative change {worst:e}");
     assert!(worst < 1e-10, "{worst}");
 }
 
-/// The vectorised, blocked, parallel kernel equals the plain scalar reference to 1e-12.
+/// The vectorised, blocked, parallel kernels (exact and Newton-refined) equal the plain
+/// scalar reference to 1e-12 (relative to the sum of the contributions' magnitudes).
 #[test]
 fn kernel_matches_scalar_reference() {
     let mut seed = 12345u64;
@@ -232,9 +239,15 @@ fn kernel_matches_scalar_reference() {
     let y: Vec<f64> = pts.iter().map(|p| p.y).collect();
     let z: Vec<f64> = pts.iter().map(|p| p.z).collect();
     let delta = 1e-3;
-    for parallel in [false, true] {
+    for (kernel, parallel) in [
+        (Kernel::Exact, false),
+        (Kernel::Exact, true),
+        (Kernel::Refined, false),
+        (Kernel::Refined, true),
+    ] {
         let (mut u, mut v, mut w) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
-        induce(
+        induce_with(
+            kernel,
             &s,
             Targets {
                 x: &x,
@@ -261,7 +274,7 @@ fn kernel_matches_scalar_reference() {
             let err = (Vector3::new(u[t], v[t], w[t]) - r).norm() / mag.max(1e-300);
             worst = worst.max(err);
         }
-        println!("kernel vs reference (parallel {parallel}): {worst:e}");
+        println!("kernel {kernel:?} vs reference (parallel {parallel}): {worst:e}");
         assert!(worst <= 1e-12, "{worst}");
     }
 }

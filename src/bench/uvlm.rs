@@ -7,7 +7,7 @@ use std::time::Instant;
 use nalgebra::Vector3;
 
 use super::BenchReport;
-use crate::uvlm::biot_savart::{Segments, Targets, VelocitiesMut, induce};
+use crate::uvlm::biot_savart::{Kernel, Segments, Targets, VelocitiesMut, induce_with};
 use crate::uvlm::{
     ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace,
     solve_steady, step,
@@ -25,7 +25,7 @@ fn best_of(reps: usize, mut f: impl FnMut()) -> f64 {
 }
 
 /// Kernel throughput (million segment evaluations per second) on a wake-like sheet.
-fn kernel(parallel: bool) -> f64 {
+fn kernel(kernel: Kernel, parallel: bool) -> f64 {
     let (ns, nt) = (13_000usize, 6_400usize);
     let mut s = Segments::with_capacity(ns);
     for k in 0..ns {
@@ -42,7 +42,8 @@ fn kernel(parallel: bool) -> f64 {
     let tz: Vec<f64> = (0..nt).map(|k| 0.05 * (k as f64).cos()).collect();
     let (mut u, mut v, mut w) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
     let t = best_of(5, || {
-        induce(
+        induce_with(
+            kernel,
             &s,
             Targets {
                 x: &tx,
@@ -113,6 +114,12 @@ fn paper_step(free_wake: bool) -> Result<f64, crate::Error> {
     };
     let sol = solve_steady(&lat, &inputs, &settings)?;
     let mut state = UvlmState::from_steady(&lat, &sol, &inputs, rows)?;
+    // Make every wake circulation differ, so that no edge has a zero net circulation and
+    // is skipped (a manoeuvre's wake, not a steady one).
+    let bound = m * lat.n_panel_columns();
+    for (k, g) in state.gamma[bound..].iter_mut().enumerate() {
+        *g *= 1.0 + 1e-3 * ((k as f64) * 0.37).sin();
+    }
     let mut ws = UvlmWorkspace::new(&lat, rows);
     // First step factorises the AIC; then time steady-geometry steps.
     step(&lat, &mut state, &inputs, &settings, &mut ws)?;
@@ -126,17 +133,25 @@ fn paper_step(free_wake: bool) -> Result<f64, crate::Error> {
 
 /// Run the UVLM benchmarks.
 pub fn run() -> Result<BenchReport, crate::Error> {
+    let unit = "M segment evaluations/s";
     let mut r = BenchReport::default();
     r.push(
         "kernel_mevals_per_s_1core",
-        kernel(false),
-        "M segment evaluations/s",
+        kernel(Kernel::Exact, false),
+        unit,
+    );
+    r.push("kernel_mevals_per_s_all", kernel(Kernel::Exact, true), unit);
+    r.push(
+        "kernel_refined_mevals_per_s_1core",
+        kernel(Kernel::Refined, false),
+        unit,
     );
     r.push(
-        "kernel_mevals_per_s_all",
-        kernel(true),
-        "M segment evaluations/s",
+        "kernel_refined_mevals_per_s_all",
+        kernel(Kernel::Refined, true),
+        unit,
     );
+    r.push("threads", rayon::current_num_threads() as f64, "");
     r.push("free_wake_step_ms", paper_step(true)?, "ms");
     r.push("prescribed_wake_step_ms", paper_step(false)?, "ms");
     Ok(r)

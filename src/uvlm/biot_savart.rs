@@ -46,6 +46,14 @@ pub struct Segments {
     pub bz: Vec<f64>,
     /// Circulation divided by 4π (m²/s).
     pub g: Vec<f64>,
+    /// Segment vector `b − a`, x (m).
+    pub rx: Vec<f64>,
+    /// Segment vector y (m).
+    pub ry: Vec<f64>,
+    /// Segment vector z (m).
+    pub rz: Vec<f64>,
+    /// Squared length `|b − a|²` (m²).
+    pub l2: Vec<f64>,
 }
 
 impl Segments {
@@ -59,6 +67,10 @@ impl Segments {
             by: Vec::with_capacity(cap),
             bz: Vec::with_capacity(cap),
             g: Vec::with_capacity(cap),
+            rx: Vec::with_capacity(cap),
+            ry: Vec::with_capacity(cap),
+            rz: Vec::with_capacity(cap),
+            l2: Vec::with_capacity(cap),
         }
     }
 
@@ -81,6 +93,10 @@ impl Segments {
         self.by.clear();
         self.bz.clear();
         self.g.clear();
+        self.rx.clear();
+        self.ry.clear();
+        self.rz.clear();
+        self.l2.clear();
     }
 
     /// Append a segment `a → b` with circulation `gamma` (m²/s).
@@ -93,6 +109,11 @@ impl Segments {
         self.by.push(b[1]);
         self.bz.push(b[2]);
         self.g.push(gamma * FRAC_1_4PI);
+        let r = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        self.rx.push(r[0]);
+        self.ry.push(r[1]);
+        self.rz.push(r[2]);
+        self.l2.push(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
     }
 }
 
@@ -144,8 +165,8 @@ fn block_body(
         let (ax, ay, az) = (s.ax[k], s.ay[k], s.az[k]);
         let (bx, by, bz) = (s.bx[k], s.by[k], s.bz[k]);
         let g = s.g[k];
-        let (r0x, r0y, r0z) = (bx - ax, by - ay, bz - az);
-        let core = delta2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+        let (r0x, r0y, r0z) = (s.rx[k], s.ry[k], s.rz[k]);
+        let core = delta2 * s.l2[k];
         for t in 0..n {
             let r1x = px[t] - ax;
             let r1y = py[t] - ay;
@@ -211,10 +232,16 @@ fn block_dispatch(
     w: &mut [f64],
     s: &Segments,
     delta2: f64,
+    kernel: Kernel,
 ) {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
+            if kernel == Kernel::Refined {
+                // SAFETY: the CPU supports AVX-512F (checked just above); equal lengths.
+                unsafe { super::simd::block_refined(px, py, pz, u, v, w, s, delta2) };
+                return;
+            }
             // SAFETY: the CPU supports AVX-512F (checked just above).
             unsafe { block_avx512(px, py, pz, u, v, w, s, delta2) };
             return;
@@ -250,10 +277,35 @@ pub struct VelocitiesMut<'a> {
     pub w: &'a mut [f64],
 }
 
+/// Which block kernel evaluates the segments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// IEEE square roots and division (divider-bound).
+    Exact,
+    /// AVX-512 reciprocal (square-root) estimates refined by two Newton steps: agrees with
+    /// `Exact` to ~1e-15 relative per evaluation, about twice as fast; falls back to
+    /// `Exact` on CPUs without AVX-512F.
+    #[default]
+    Refined,
+}
+
+/// Add to `out` the velocity induced at `targets` by all segments in `s`, with core radius
+/// `core_radius` (m), using the exact kernel. See [`induce_with`].
+pub fn induce(
+    s: &Segments,
+    targets: Targets<'_>,
+    out: VelocitiesMut<'_>,
+    core_radius: f64,
+    parallel: bool,
+) {
+    induce_with(Kernel::Exact, s, targets, out, core_radius, parallel);
+}
+
 /// Add to `out` the velocity induced at `targets` by all segments in `s`, with core radius
 /// `core_radius` (m). With `parallel`, target blocks of [`TARGET_BLOCK`] run on the rayon
 /// pool (one level of parallelism). Allocates nothing.
-pub fn induce(
+pub fn induce_with(
+    kernel: Kernel,
     s: &Segments,
     targets: Targets<'_>,
     out: VelocitiesMut<'_>,
@@ -285,6 +337,7 @@ pub fn induce(
             w,
             s,
             delta2,
+            kernel,
         );
     };
     if parallel {

@@ -7,7 +7,7 @@
 
 use nalgebra::Vector3;
 
-use super::biot_savart::{Segments, Targets, VelocitiesMut, induce};
+use super::biot_savart::{Kernel, Segments, Targets, VelocitiesMut, induce_with};
 use super::lattice::Lattice;
 use super::panels::BoundGeometry;
 
@@ -91,6 +91,8 @@ pub struct ForceInputs<'a> {
     pub core_radius: f64,
     /// Run the kernel in parallel.
     pub parallel: bool,
+    /// Block kernel.
+    pub kernel: Kernel,
 }
 
 /// Visit the bound edges in a fixed order: `(i0, c0, i1, c1)` ring-vertex indices.
@@ -132,7 +134,8 @@ pub fn evaluate(
     ws.mu.fill(0.0);
     ws.mv.fill(0.0);
     ws.mw.fill(0.0);
-    induce(
+    induce_with(
+        inp.kernel,
         inp.sources,
         Targets {
             x: &ws.mx,

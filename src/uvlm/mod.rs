@@ -14,6 +14,7 @@ pub mod edges;
 pub mod forces;
 pub mod lattice;
 pub mod panels;
+pub mod simd;
 pub mod steady;
 pub mod unsteady;
 pub mod wake;
@@ -54,6 +55,8 @@ pub struct UvlmSettings {
     pub steady_wake_factor: f64,
     /// Run the Biot–Savart kernel on the rayon pool. Default true.
     pub parallel: bool,
+    /// Biot–Savart block kernel. Default [`biot_savart::Kernel::Refined`].
+    pub kernel: biot_savart::Kernel,
 }
 
 impl Default for UvlmSettings {
@@ -64,6 +67,7 @@ impl Default for UvlmSettings {
             free_wake: false,
             steady_wake_factor: 1000.0,
             parallel: true,
+            kernel: biot_savart::Kernel::Refined,
         }
     }
 }

@@ -104,6 +104,7 @@ pub fn solve_steady(
         reference_points: inputs.reference_points,
         core_radius: settings.core_radius,
         parallel: settings.parallel,
+        kernel: settings.kernel,
     };
     evaluate(lat, &geo, &finp, &mut fws, &mut forces);
     Ok(SteadySolution {

@@ -11,7 +11,7 @@
 use nalgebra::Vector3;
 
 use super::aic::{AicLu, assemble};
-use super::biot_savart::{Segments, Targets, VelocitiesMut, induce};
+use super::biot_savart::{Segments, Targets, VelocitiesMut, induce_with};
 use super::edges::{edge_count, push_edges};
 use super::forces::{AeroForces, ForceInputs, ForceWorkspace, evaluate};
 use super::lattice::Lattice;
@@ -211,7 +211,8 @@ pub fn step(
         if settings.free_wake {
             ws.segs.clear();
             push_edges(g, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
-            induce(
+            induce_with(
+                settings.kernel,
                 &ws.segs,
                 Targets {
                     x: &g.x[lo..lo + nwv],
@@ -275,7 +276,8 @@ pub fn step(
         wv.fill(0.0);
         ww.fill(0.0);
         let geo = &ws.geo;
-        induce(
+        induce_with(
+            settings.kernel,
             &ws.segs,
             Targets {
                 x: &geo.cx,
@@ -336,6 +338,7 @@ pub fn step(
         reference_points: inputs.reference_points,
         core_radius: delta,
         parallel: settings.parallel,
+        kernel: settings.kernel,
     };
     evaluate(lat, &ws.geo, &finp, &mut ws.fws, &mut ws.forces);
     state.time = t_new;
