@@ -60,48 +60,35 @@ pub unsafe fn block_refined(
     let tiny_r2 = _mm512_set1_pd(TINY_R2);
     let tiny = _mm512_set1_pd(f64::MIN_POSITIVE);
     let d2v = _mm512_set1_pd(delta2);
-    let mut t = 0;
-    while t < n {
-        let rem = n - t;
-        let mask: __mmask8 = if rem >= 8 {
-            0xff
-        } else {
-            ((1u16 << rem) - 1) as u8
-        };
-        // SAFETY: the masked loads only touch lanes t .. t + rem, inside the slices.
-        let (x, y, z) = unsafe {
-            (
-                _mm512_maskz_loadu_pd(mask, px.as_ptr().add(t)),
-                _mm512_maskz_loadu_pd(mask, py.as_ptr().add(t)),
-                _mm512_maskz_loadu_pd(mask, pz.as_ptr().add(t)),
-            )
-        };
-        let mut au = _mm512_setzero_pd();
-        let mut av = _mm512_setzero_pd();
-        let mut aw = _mm512_setzero_pd();
-        for k in 0..ns {
-            let r0x = _mm512_set1_pd(srx[k]);
-            let r0y = _mm512_set1_pd(sry[k]);
-            let r0z = _mm512_set1_pd(srz[k]);
-            let core = _mm512_mul_pd(d2v, _mm512_set1_pd(sl2[k]));
-            let g = _mm512_set1_pd(sg[k]);
-            // r1 = p − a, r2 = r1 − r0
-            let r1x = _mm512_sub_pd(x, _mm512_set1_pd(sax[k]));
-            let r1y = _mm512_sub_pd(y, _mm512_set1_pd(say[k]));
-            let r1z = _mm512_sub_pd(z, _mm512_set1_pd(saz[k]));
-            let r2x = _mm512_sub_pd(r1x, r0x);
-            let r2y = _mm512_sub_pd(r1y, r0y);
-            let r2z = _mm512_sub_pd(r1z, r0z);
+    // One source segment on one vector of eight targets: returns the factor f (c is left
+    // in the named variables).
+    macro_rules! eval {
+        ($x:expr, $y:expr, $z:expr, $ax:expr, $ay:expr, $az:expr, $r0x:expr, $r0y:expr, $r0z:expr,
+         $core:expr, $g:expr) => {{
+            let r1x = _mm512_sub_pd($x, $ax);
+            let r1y = _mm512_sub_pd($y, $ay);
+            let r1z = _mm512_sub_pd($z, $az);
+            let r2x = _mm512_sub_pd(r1x, $r0x);
+            let r2y = _mm512_sub_pd(r1y, $r0y);
+            let r2z = _mm512_sub_pd(r1z, $r0z);
             // c = r1 × r2 = r1 × (r1 − r0) = r0 × r1
-            let cx = _mm512_fmsub_pd(r0y, r1z, _mm512_mul_pd(r0z, r1y));
-            let cy = _mm512_fmsub_pd(r0z, r1x, _mm512_mul_pd(r0x, r1z));
-            let cz = _mm512_fmsub_pd(r0x, r1y, _mm512_mul_pd(r0y, r1x));
+            let cx = _mm512_fmsub_pd($r0y, r1z, _mm512_mul_pd($r0z, r1y));
+            let cy = _mm512_fmsub_pd($r0z, r1x, _mm512_mul_pd($r0x, r1z));
+            let cz = _mm512_fmsub_pd($r0x, r1y, _mm512_mul_pd($r0y, r1x));
             let s1 = _mm512_fmadd_pd(r1x, r1x, _mm512_fmadd_pd(r1y, r1y, _mm512_mul_pd(r1z, r1z)));
             let s2 = _mm512_fmadd_pd(r2x, r2x, _mm512_fmadd_pd(r2y, r2y, _mm512_mul_pd(r2z, r2z)));
-            let d1 = _mm512_fmadd_pd(r0x, r1x, _mm512_fmadd_pd(r0y, r1y, _mm512_mul_pd(r0z, r1z)));
+            let d1 = _mm512_fmadd_pd(
+                $r0x,
+                r1x,
+                _mm512_fmadd_pd($r0y, r1y, _mm512_mul_pd($r0z, r1z)),
+            );
             // r0·r2 as a true dot product: |d2/|r2|| ≤ |r0| even when r2 is ~0 (a target at
             // the end point b), so the clamped reciprocal square root cannot blow it up.
-            let d2 = _mm512_fmadd_pd(r0x, r2x, _mm512_fmadd_pd(r0y, r2y, _mm512_mul_pd(r0z, r2z)));
+            let d2 = _mm512_fmadd_pd(
+                $r0x,
+                r2x,
+                _mm512_fmadd_pd($r0y, r2y, _mm512_mul_pd($r0z, r2z)),
+            );
             let c2 = _mm512_fmadd_pd(cx, cx, _mm512_fmadd_pd(cy, cy, _mm512_mul_pd(cz, cz)));
             // 1/|r1|, 1/|r2|: rsqrt14 + two Newton steps y ← y (3/2 − (s/2) y²).
             let s1 = _mm512_max_pd(s1, tiny_r2);
@@ -115,27 +102,80 @@ pub unsafe fn block_refined(
                 i2 = _mm512_mul_pd(i2, _mm512_fnmadd_pd(_mm512_mul_pd(h2, i2), i2, one_half3));
             }
             // 1/den: rcp14 + two Newton steps r ← r (2 − d r).
-            let den = _mm512_add_pd(_mm512_add_pd(c2, core), tiny);
+            let den = _mm512_add_pd(_mm512_add_pd(c2, $core), tiny);
             let mut rc = _mm512_rcp14_pd(den);
             for _ in 0..2 {
                 rc = _mm512_mul_pd(rc, _mm512_fnmadd_pd(den, rc, two));
             }
             let num = _mm512_fmsub_pd(d1, i1, _mm512_mul_pd(d2, i2));
-            let f = _mm512_mul_pd(_mm512_mul_pd(g, num), rc);
-            au = _mm512_fmadd_pd(f, cx, au);
-            av = _mm512_fmadd_pd(f, cy, av);
-            aw = _mm512_fmadd_pd(f, cz, aw);
+            let f = _mm512_mul_pd(_mm512_mul_pd($g, num), rc);
+            (f, cx, cy, cz)
+        }};
+    }
+    let lane_mask = |t: usize| -> __mmask8 {
+        if t >= n {
+            0
+        } else if n - t >= 8 {
+            0xff
+        } else {
+            ((1u16 << (n - t)) - 1) as u8
         }
-        // SAFETY: masked loads/stores of lanes t .. t + rem, inside the slices.
+    };
+    // Two vectors (16 targets) per pass share the source broadcasts.
+    let mut t = 0;
+    while t < n {
+        let (m0, m1) = (lane_mask(t), lane_mask(t + 8));
+        // SAFETY: masked loads only touch lanes inside the slices (mask 0 loads nothing).
+        let (x0, y0, z0, x1, y1, z1) = unsafe {
+            (
+                _mm512_maskz_loadu_pd(m0, px.as_ptr().add(t)),
+                _mm512_maskz_loadu_pd(m0, py.as_ptr().add(t)),
+                _mm512_maskz_loadu_pd(m0, pz.as_ptr().add(t)),
+                _mm512_maskz_loadu_pd(m1, px.as_ptr().wrapping_add(t + 8)),
+                _mm512_maskz_loadu_pd(m1, py.as_ptr().wrapping_add(t + 8)),
+                _mm512_maskz_loadu_pd(m1, pz.as_ptr().wrapping_add(t + 8)),
+            )
+        };
+        let (mut au0, mut av0, mut aw0) = (
+            _mm512_setzero_pd(),
+            _mm512_setzero_pd(),
+            _mm512_setzero_pd(),
+        );
+        let (mut au1, mut av1, mut aw1) = (
+            _mm512_setzero_pd(),
+            _mm512_setzero_pd(),
+            _mm512_setzero_pd(),
+        );
+        for k in 0..ns {
+            let ax = _mm512_set1_pd(sax[k]);
+            let ay = _mm512_set1_pd(say[k]);
+            let az = _mm512_set1_pd(saz[k]);
+            let r0x = _mm512_set1_pd(srx[k]);
+            let r0y = _mm512_set1_pd(sry[k]);
+            let r0z = _mm512_set1_pd(srz[k]);
+            let core = _mm512_mul_pd(d2v, _mm512_set1_pd(sl2[k]));
+            let g = _mm512_set1_pd(sg[k]);
+            let (f0, cx0, cy0, cz0) = eval!(x0, y0, z0, ax, ay, az, r0x, r0y, r0z, core, g);
+            let (f1, cx1, cy1, cz1) = eval!(x1, y1, z1, ax, ay, az, r0x, r0y, r0z, core, g);
+            au0 = _mm512_fmadd_pd(f0, cx0, au0);
+            av0 = _mm512_fmadd_pd(f0, cy0, av0);
+            aw0 = _mm512_fmadd_pd(f0, cz0, aw0);
+            au1 = _mm512_fmadd_pd(f1, cx1, au1);
+            av1 = _mm512_fmadd_pd(f1, cy1, av1);
+            aw1 = _mm512_fmadd_pd(f1, cz1, aw1);
+        }
+        // SAFETY: masked loads/stores of lanes inside the slices (mask 0 touches nothing).
         unsafe {
-            let pu = u.as_mut_ptr().add(t);
-            let pv = v.as_mut_ptr().add(t);
-            let pw = w.as_mut_ptr().add(t);
-            _mm512_mask_storeu_pd(pu, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pu), au));
-            _mm512_mask_storeu_pd(pv, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pv), av));
-            _mm512_mask_storeu_pd(pw, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pw), aw));
+            for (mask, off, au, av, aw) in [(m0, t, au0, av0, aw0), (m1, t + 8, au1, av1, aw1)] {
+                let pu = u.as_mut_ptr().wrapping_add(off);
+                let pv = v.as_mut_ptr().wrapping_add(off);
+                let pw = w.as_mut_ptr().wrapping_add(off);
+                _mm512_mask_storeu_pd(pu, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pu), au));
+                _mm512_mask_storeu_pd(pv, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pv), av));
+                _mm512_mask_storeu_pd(pw, mask, _mm512_add_pd(_mm512_maskz_loadu_pd(mask, pw), aw));
+            }
         }
-        t += 8;
+        t += 16;
     }
 }
 
