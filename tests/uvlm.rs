@@ -443,12 +443,17 @@ fn gust_response(m: usize, n: usize, s_end: f64) -> Vec<(f64, f64)> {
 
 /// REFERENCES.md, UVLM, Katz & Plotkin (2001, p. 492): impulsively started AR 8 plate at
 /// 5°, CL = 0.343 @ 1.17, 0.370 @ 2.38, 0.392 @ 4.54, 0.400 @ 6.86, 0.4025 @ 9.03.
-/// Mesh 8 × 24 (uniform), U dt = c/8, prescribed wake. Measured: −5.7 %, −2.0 %, −0.6 %,
-/// 0.0 %, +0.2 %. The 3 % holds from Ut/c = 2.38 on; at Ut/c = 1.17 this UVLM is
-/// 4–6 % below K&P on every mesh tried (4×13: −7.8 %, 12×24: −4.8 %, 16×24: −4.4 %),
-/// while the same scheme reproduces Wagner at s = 2.3 within 1 % when converged (see
-/// `wagner_indicial_lift`): K&P's early points are themselves a coarse UVLM result, so the
-/// 1.17 point is checked at 6 % (stated here, not silently widened).
+/// Mesh 8 × 24 (uniform), U dt = c/8 (wake panels as long as bound panels), prescribed
+/// wake. Measured: −5.7 %, −2.0 %, −0.6 %, 0.0 %, +0.2 %: within the 3 % from
+/// Ut/c = 2.38 on; the Ut/c = 1.17 point is checked at 6 % and the reason is stated here.
+/// K&P's curve is itself a UVLM result on 4 × 13 panels with U dt/c = 1/16 (their
+/// Fig. 13.34 set-up). On that discretisation this code gives +5.1 %, +3.8 %, +2.5 %,
+/// +2.3 %, +2.5 % (its steady CL, 0.412, is 2.4 % above the converged 0.4029): time steps
+/// much shorter than the panel raise the early lift (the same trend shows against Wagner).
+/// With consistent steps the early value converges from below (4 × 13: −7.8 %, 8 × 24:
+/// −5.7 %, 12 × 24: −4.8 %, 16 × 24: −4.4 %), and in 2-D this scheme converges to Wagner
+/// within 1 % at s = 2.3 (`wagner_indicial_lift` notes). So K&P's 1.17 point lies between
+/// the two discretisations and about 3–4 % above the converged UVLM value.
 #[test]
 fn katz_plotkin_impulsive_start_ar8() {
     let set = UvlmSettings::default();
