@@ -611,3 +611,77 @@ fn flap_lift_increment_thin_aerofoil() {
     );
     assert!(err.abs() < 0.10);
 }
+
+/// Control-surface topology: two adjacent surfaces deflected equally give exactly the
+/// lattice of one surface spanning both (the doubled column at their common station
+/// closes, the sliver panel has zero area and no circulation), and for small deflections
+/// the lift increments superpose (no leakage through the gap at a surface end).
+#[test]
+fn control_surface_ends_are_exact_and_superpose() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(10.0, 1.0, 2f64.to_radians(), 20, false);
+    let cs = |a: usize, b: usize| ControlSurfaceSpec {
+        station_start: a,
+        station_end: b,
+        hinge_fraction: 0.75,
+    };
+    let lift = |spec: &[ControlSurfaceSpec], beta: &[f64]| {
+        let c = rigid(w, 4, spec);
+        let rate = vec![0.0; beta.len()];
+        let sol = solve_steady(&c.lat, &inputs(&c, 10.0, beta, &rate, 0.0), &set).expect("steady");
+        (sol.forces.total_force, sol.forces.total_moment)
+    };
+    let beta = 0.1;
+    let (one, m_one) = lift(&[cs(12, 18)], &[beta]);
+    let (two, m_two) = lift(&[cs(12, 15), cs(15, 18)], &[beta, beta]);
+    let d = ((one - two).norm() / one.norm()).max((m_one - m_two).norm() / m_one.norm());
+    println!("one surface vs two adjacent: relative difference {d:e}");
+    assert!(d < 1e-10, "{d}");
+    // Superposition of small deflections: ΔL(12..15) + ΔL(15..18) = ΔL(12..18).
+    let b = 1e-4;
+    let (l0, _) = lift(&[cs(12, 15), cs(15, 18)], &[0.0, 0.0]);
+    let (la, _) = lift(&[cs(12, 15), cs(15, 18)], &[b, 0.0]);
+    let (lb, _) = lift(&[cs(12, 15), cs(15, 18)], &[0.0, b]);
+    let (lab, _) = lift(&[cs(12, 15), cs(15, 18)], &[b, b]);
+    let sup = ((la.z - l0.z) + (lb.z - l0.z) - (lab.z - l0.z)) / (lab.z - l0.z);
+    println!("superposition defect of the lift increments: {sup:e}");
+    assert!(sup.abs() < 1e-3, "{sup}");
+}
+
+/// Antisymmetric ailerons (β_R = −β_L) on a symmetric wing: to first order in β no change
+/// of lift (the side force is odd in β and may appear; the mirror image of a down-going right aileron is a down-going
+/// left one, so only terms of order β² remain: measured ΔL/L ≈ −2.8e-3 at β = 0.1), and a
+/// rolling moment raising the starboard wing (positive roll, DESIGN.md): right aileron
+/// down lifts the +x wing, i.e. M_y < 0 about the forward axis y.
+#[test]
+fn antisymmetric_ailerons_roll_without_lift_change() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(16.0, 1.0, 3f64.to_radians(), 32, false);
+    let spec = [
+        ControlSurfaceSpec {
+            station_start: 0,
+            station_end: 8,
+            hinge_fraction: 0.75,
+        },
+        ControlSurfaceSpec {
+            station_start: 24,
+            station_end: 32,
+            hinge_fraction: 0.75,
+        },
+    ];
+    let c = rigid(w, 4, &spec);
+    let run = |beta: [f64; 2]| {
+        solve_steady(&c.lat, &inputs(&c, 10.0, &beta, &[0.0, 0.0], 0.0), &set)
+            .expect("steady")
+            .forces
+    };
+    let f0 = run([0.0, 0.0]);
+    let b = 1e-3;
+    let f1 = run([-b, b]);
+    let dl = (f1.total_force.z - f0.total_force.z) / f0.total_force.z;
+    let side = f1.total_force.x / f0.total_force.z;
+    let roll = f1.total_moment.y;
+    println!("ailerons ±{b}: ΔL/L {dl:e}, Fx/L {side:e}, M_y {roll:.4} N m");
+    assert!(dl.abs() < 1e-5, "{dl}");
+    assert!(roll < 0.0);
+}

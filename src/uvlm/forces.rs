@@ -110,6 +110,63 @@ fn for_each_bound_edge(m: usize, nc: usize, mut f: impl FnMut(usize, usize, usiz
     }
 }
 
+/// At a control-surface end the two chordwise edges of the sliver column are nearly
+/// coincident lines carrying almost opposite circulations. Their mutual induced velocity is
+/// a near-field artefact of the split (of order Γ/ε, or Γε/δ² inside the core) and its
+/// Joukowski forces do not cancel once the lines form a wedge, which would add a force that
+/// does not vanish with β. The force on each of the pair is therefore evaluated without
+/// the other's contribution (the pair then acts like the single edge it replaces).
+fn remove_sliver_pair_interaction(
+    lat: &Lattice,
+    ring: &[Vector3<f64>],
+    inp: &ForceInputs<'_>,
+    ws: &mut ForceWorkspace,
+) {
+    let m = lat.m;
+    let nc = lat.n_panel_columns();
+    let nvc = nc + 1;
+    let delta2 = inp.core_radius * inp.core_radius;
+    let g = |i: usize, j: usize| inp.gamma[i * nc + j];
+    let per_row = nc + nvc;
+    for (pc, iv) in lat.panel_interval.iter().enumerate() {
+        if iv.is_some() {
+            continue;
+        }
+        for i in 0..m {
+            let (l, r) = (pc, pc + 1);
+            let gl = if l > 0 { g(i, l - 1) } else { 0.0 } - g(i, l);
+            let gr = g(i, r - 1) - if r < nc { g(i, r) } else { 0.0 };
+            let el = i * per_row + nc + l;
+            let er = i * per_row + nc + r;
+            let (la, lb) = (ring[i * nvc + l], ring[(i + 1) * nvc + l]);
+            let (ra, rb) = (ring[i * nvc + r], ring[(i + 1) * nvc + r]);
+            let ml = (la + lb) * 0.5;
+            let mr = (ra + rb) * 0.5;
+            let k = super::biot_savart::FRAC_1_4PI;
+            let vl = super::biot_savart::segment_velocity(
+                ml.into(),
+                ra.into(),
+                rb.into(),
+                gr * k,
+                delta2,
+            );
+            let vr = super::biot_savart::segment_velocity(
+                mr.into(),
+                la.into(),
+                lb.into(),
+                gl * k,
+                delta2,
+            );
+            ws.mu[el] -= vl[0];
+            ws.mv[el] -= vl[1];
+            ws.mw[el] -= vl[2];
+            ws.mu[er] -= vr[0];
+            ws.mv[er] -= vr[1];
+            ws.mw[er] -= vr[2];
+        }
+    }
+}
+
 /// Evaluate the forces into `out`.
 pub fn evaluate(
     lat: &Lattice,
@@ -150,6 +207,7 @@ pub fn evaluate(
         inp.core_radius,
         inp.parallel,
     );
+    remove_sliver_pair_interaction(lat, ring, inp, ws);
     for p in out.panel.iter_mut() {
         *p = Vector3::zeros();
     }
