@@ -16,8 +16,9 @@
 //!
 //! Sources are stored structure-of-arrays ([`Segments`]); targets are SoA slices. The inner
 //! loop runs over a block of targets for one source segment, which the compiler vectorises
-//! (no floating-point reduction in the inner loop). The block kernel is compiled three times
-//! (AVX-512F, AVX2, baseline) and chosen at run time, so binaries stay portable.
+//! (no floating-point reduction in the inner loop). The exact block kernel is compiled twice
+//! (AVX2, baseline) and chosen at run time, so binaries stay portable; the Newton-refined
+//! kernel ([`Kernel::Refined`], AVX-512F intrinsics in [`super::simd`]) avoids the divider.
 
 use rayon::prelude::*;
 
@@ -191,22 +192,6 @@ fn block_body(
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[allow(clippy::too_many_arguments)]
-fn block_avx512(
-    px: &[f64],
-    py: &[f64],
-    pz: &[f64],
-    u: &mut [f64],
-    v: &mut [f64],
-    w: &mut [f64],
-    s: &Segments,
-    delta2: f64,
-) {
-    block_body(px, py, pz, u, v, w, s, delta2);
-}
-
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
 fn block_avx2(
@@ -236,16 +221,14 @@ fn block_dispatch(
 ) {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            if kernel == Kernel::Refined {
-                // SAFETY: the CPU supports AVX-512F (checked just above); equal lengths.
-                unsafe { super::simd::block_refined(px, py, pz, u, v, w, s, delta2) };
-                return;
-            }
-            // SAFETY: the CPU supports AVX-512F (checked just above).
-            unsafe { block_avx512(px, py, pz, u, v, w, s, delta2) };
+        if kernel == Kernel::Refined && std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above); equal lengths.
+            unsafe { super::simd::block_refined(px, py, pz, u, v, w, s, delta2) };
             return;
         }
+        // The exact kernel is bound by the divide/sqrt unit, which is faster on 256-bit
+        // vectors than on 512-bit ones on this class of Xeon (measured 430 vs 390 M/s/core),
+        // so it runs as AVX2 even where AVX-512 is available.
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2 (checked just above).
             unsafe { block_avx2(px, py, pz, u, v, w, s, delta2) };
