@@ -41,7 +41,7 @@ fn kernel(kernel: Kernel, parallel: bool) -> f64 {
     let ty: Vec<f64> = (0..nt).map(|k| -((k / 64) as f64) * 0.25 - 0.1).collect();
     let tz: Vec<f64> = (0..nt).map(|k| 0.05 * (k as f64).cos()).collect();
     let (mut u, mut v, mut w) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
-    let t = best_of(5, || {
+    let t = best_of(9, || {
         induce_with(
             kernel,
             &s,
@@ -63,8 +63,9 @@ fn kernel(kernel: Kernel, parallel: bool) -> f64 {
     (ns * nt) as f64 / t / 1e6
 }
 
-/// Mean wall time (ms) of one step of the paper lattice.
-fn paper_step(free_wake: bool) -> Result<f64, crate::Error> {
+/// Best and median wall time (ms) of one step of the paper lattice (the machine is shared,
+/// so the best of many steps is the figure; the median shows the load).
+fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error> {
     let (m, n, rows) = (4usize, 64usize, 100usize);
     let (speed, chord) = (25.0, 1.0);
     let wing = RigidWing {
@@ -123,12 +124,28 @@ fn paper_step(free_wake: bool) -> Result<f64, crate::Error> {
     let mut ws = UvlmWorkspace::new(&lat, rows);
     // First step factorises the AIC; then time steady-geometry steps.
     step(&lat, &mut state, &inputs, &settings, &mut ws)?;
-    let reps = if free_wake { 10 } else { 40 };
-    let t = Instant::now();
-    for _ in 0..reps {
-        step(&lat, &mut state, &inputs, &settings, &mut ws)?;
+    let reps = if free_wake { 15 } else { 60 };
+    let mut times = Vec::with_capacity(reps);
+    let mut moved = surface.clone();
+    for k in 0..reps {
+        if moving {
+            // A small bending deflection that changes every step: the AIC is rebuilt and
+            // refactorised, as in the coupled simulation.
+            let a = 1e-3 * (1.0 + k as f64);
+            for (p, p0) in moved.iter_mut().zip(&surface) {
+                *p = p0 + Vector3::new(0.0, 0.0, a * (p0.x / 16.0).powi(2));
+            }
+        }
+        let inp = Inputs {
+            surface: &moved,
+            ..inputs
+        };
+        let t = Instant::now();
+        step(&lat, &mut state, &inp, &settings, &mut ws)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    Ok(t.elapsed().as_secs_f64() / reps as f64 * 1e3)
+    times.sort_by(f64::total_cmp);
+    Ok((times[0], times[reps / 2]))
 }
 
 /// Run the UVLM benchmarks.
@@ -152,7 +169,18 @@ pub fn run() -> Result<BenchReport, crate::Error> {
         unit,
     );
     r.push("threads", rayon::current_num_threads() as f64, "");
-    r.push("free_wake_step_ms", paper_step(true)?, "ms");
-    r.push("prescribed_wake_step_ms", paper_step(false)?, "ms");
+    let (free, free_med) = paper_step(true, false)?;
+    let (pres, pres_med) = paper_step(false, false)?;
+    let (mov, mov_med) = paper_step(false, true)?;
+    r.push("free_wake_step_ms", free, "ms (best)");
+    r.push("prescribed_wake_step_ms", pres, "ms (best)");
+    r.push("free_wake_step_ms_median", free_med, "ms");
+    r.push("prescribed_wake_step_ms_median", pres_med, "ms");
+    r.push(
+        "prescribed_wake_moving_step_ms",
+        mov,
+        "ms (best, AIC rebuilt + LU)",
+    );
+    r.push("prescribed_wake_moving_step_ms_median", mov_med, "ms");
     Ok(r)
 }
