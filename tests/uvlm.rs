@@ -4,8 +4,8 @@ use flexwing::uvlm::biot_savart::{
     Kernel, Segments, Targets, VelocitiesMut, induce_with, segment_velocity_reference,
 };
 use flexwing::uvlm::{
-    ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace,
-    solve_steady, step,
+    ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace, solve_steady,
+    step,
 };
 use nalgebra::Vector3;
 
@@ -25,13 +25,7 @@ fn rigid(w: RigidWing, m: usize, cs: &[ControlSurfaceSpec]) -> Case {
     let mut surface = vec![Vector3::zeros(); nv];
     lat.surface_from_sections(&sections, &mut surface);
     let refs = sections.iter().map(|s| s.position).collect();
-    Case {
-        lat,
-        surface,
-        vel: vec![Vector3::zeros(); nv],
-        refs,
-        area: w.span * w.chord,
-    }
+    Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: w.span * w.chord }
 }
 
 fn inputs<'a>(c: &'a Case, u: f64, defl: &'a [f64], rate: &'a [f64], dt: f64) -> Inputs<'a> {
@@ -55,11 +49,7 @@ fn q(s: &UvlmSettings, u: f64) -> f64 {
 /// Steady CL of a rigid rectangular plate.
 fn steady_cl(ar: f64, alpha: f64, m: usize, n: usize) -> (f64, f64) {
     let set = UvlmSettings::default();
-    let c = rigid(
-        RigidWing::with_aspect_ratio(ar, 1.0, alpha, n, true),
-        m,
-        &[],
-    );
+    let c = rigid(RigidWing::with_aspect_ratio(ar, 1.0, alpha, n, true), m, &[]);
     let sol = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set).expect("steady");
     let f = sol.forces.total_force / (q(&set, 10.0) * c.area);
     (f.z, -f.y)
@@ -75,11 +65,7 @@ fn lift_slope_matches_tuck() {
     for &(ar, n, tuck) in &[(4.0, 64, 3.6237), (8.0, 64, 4.5861), (16.0, 96, 5.2709)] {
         let (cl, _) = steady_cl(ar, alpha, 16, n);
         let err = (cl / alpha - tuck) / tuck;
-        println!(
-            "lift slope AR {ar}: {:.4} vs Tuck {tuck}: {:+.2} %",
-            cl / alpha,
-            100.0 * err
-        );
+        println!("lift slope AR {ar}: {:.4} vs Tuck {tuck}: {:+.2} %", cl / alpha, 100.0 * err);
         assert!(err.abs() < 0.03, "AR {ar}: CLα = {} vs {tuck}", cl / alpha);
     }
 }
@@ -101,16 +87,8 @@ fn symmetric_flow_has_no_side_force_or_roll() {
     let set = UvlmSettings::default();
     let w = RigidWing::with_aspect_ratio(8.0, 1.0, 5f64.to_radians(), 24, true);
     let cs = [
-        ControlSurfaceSpec {
-            station_start: 2,
-            station_end: 6,
-            hinge_fraction: 0.75,
-        },
-        ControlSurfaceSpec {
-            station_start: 18,
-            station_end: 22,
-            hinge_fraction: 0.75,
-        },
+        ControlSurfaceSpec { station_start: 2, station_end: 6, hinge_fraction: 0.75 },
+        ControlSurfaceSpec { station_start: 18, station_end: 22, hinge_fraction: 0.75 },
     ];
     let c = rigid(w, 4, &cs);
     let defl = [0.1, 0.1];
@@ -118,37 +96,19 @@ fn symmetric_flow_has_no_side_force_or_roll() {
     let sol = solve_steady(&c.lat, &inputs(&c, 10.0, &defl, &rate, 0.0), &set).expect("steady");
     let f = sol.forces.total_force;
     let mroll = sol.forces.total_moment.y;
-    println!(
-        "symmetric: Fx/L = {:e}, Mroll/(L b) = {:e}",
-        f.x / f.z,
-        mroll / (f.z * w.span)
-    );
+    println!("symmetric: Fx/L = {:e}, Mroll/(L b) = {:e}", f.x / f.z, mroll / (f.z * w.span));
     assert!((f.x / f.z).abs() <= 1e-10);
     assert!((mroll / (f.z * w.span)).abs() <= 1e-10);
     // Unsteady steps keep the symmetry too.
     let mut state = UvlmState::new(&c.lat, 8).expect("state");
     let mut ws = UvlmWorkspace::new(&c.lat, 8);
-    let set = UvlmSettings {
-        free_wake: true,
-        ..set
-    };
+    let set = UvlmSettings { free_wake: true, ..set };
     for _ in 0..6 {
-        step(
-            &c.lat,
-            &mut state,
-            &inputs(&c, 10.0, &defl, &rate, 0.025),
-            &set,
-            &mut ws,
-        )
-        .expect("step");
+        step(&c.lat, &mut state, &inputs(&c, 10.0, &defl, &rate, 0.025), &set, &mut ws).expect("step");
     }
     let f = ws.forces.total_force;
     let mroll = ws.forces.total_moment.y;
-    println!(
-        "symmetric free wake: Fx/L = {:e}, Mroll/(L b) = {:e}",
-        f.x / f.z,
-        mroll / (f.z * w.span)
-    );
+    println!("symmetric free wake: Fx/L = {:e}, Mroll/(L b) = {:e}", f.x / f.z, mroll / (f.z * w.span));
     assert!((f.x / f.z).abs() <= 1e-10);
     assert!((mroll / (f.z * w.span)).abs() <= 1e-10);
 }
@@ -156,16 +116,9 @@ fn symmetric_flow_has_no_side_force_or_roll() {
 /// A rigid translation of the lattice changes no force and no moment about the stations.
 #[test]
 fn forces_invariant_to_rigid_translation() {
-    let set = UvlmSettings {
-        free_wake: true,
-        ..UvlmSettings::default()
-    };
+    let set = UvlmSettings { free_wake: true, ..UvlmSettings::default() };
     let w = RigidWing::with_aspect_ratio(6.0, 1.0, 4f64.to_radians(), 12, true);
-    let cs = [ControlSurfaceSpec {
-        station_start: 7,
-        station_end: 10,
-        hinge_fraction: 0.7,
-    }];
+    let cs = [ControlSurfaceSpec { station_start: 7, station_end: 10, hinge_fraction: 0.7 }];
     let a = rigid(w, 4, &cs);
     let mut b = rigid(w, 4, &cs);
     let shift = Vector3::new(3.0, -2.0, 1.5);
@@ -178,14 +131,7 @@ fn forces_invariant_to_rigid_translation() {
         let mut state = UvlmState::new(&c.lat, 10).expect("state");
         let mut ws = UvlmWorkspace::new(&c.lat, 10);
         for _ in 0..5 {
-            step(
-                &c.lat,
-                &mut state,
-                &inputs(c, 10.0, &defl, &rate, 0.025),
-                &set,
-                &mut ws,
-            )
-            .expect("step");
+            step(&c.lat, &mut state, &inputs(c, 10.0, &defl, &rate, 0.025), &set, &mut ws).expect("step");
         }
         ws.forces
     };
@@ -197,12 +143,7 @@ fn forces_invariant_to_rigid_translation() {
         worst = worst.max((fa.station_moment[j] - fb.station_moment[j]).norm() / scale);
     }
     worst = worst.max((fa.total_force - fb.total_force).norm() / scale);
-    assert!(
-        fa.total_force
-            .iter()
-            .chain(fb.total_force.iter())
-            .all(|x| x.is_finite())
-    );
+    assert!(fa.total_force.iter().chain(fb.total_force.iter()).all(|x| x.is_finite()));
     println!("translation: worst relative change {worst:e}");
     assert!(worst < 1e-10, "{worst}");
 }
@@ -229,9 +170,7 @@ fn kernel_matches_scalar_reference() {
         raw.push((a, b, g));
     }
     // Include end points and a point on a segment among the targets.
-    let mut pts: Vec<Vector3<f64>> = (0..nt)
-        .map(|_| Vector3::new(rnd(), rnd(), rnd()) * 4.0)
-        .collect();
+    let mut pts: Vec<Vector3<f64>> = (0..nt).map(|_| Vector3::new(rnd(), rnd(), rnd()) * 4.0).collect();
     pts[0] = raw[3].0;
     pts[1] = raw[5].1;
     pts[2] = (raw[7].0 + raw[7].1) * 0.5;
@@ -239,26 +178,15 @@ fn kernel_matches_scalar_reference() {
     let y: Vec<f64> = pts.iter().map(|p| p.y).collect();
     let z: Vec<f64> = pts.iter().map(|p| p.z).collect();
     let delta = 1e-3;
-    for (kernel, parallel) in [
-        (Kernel::Exact, false),
-        (Kernel::Exact, true),
-        (Kernel::Refined, false),
-        (Kernel::Refined, true),
-    ] {
+    for (kernel, parallel) in
+        [(Kernel::Exact, false), (Kernel::Exact, true), (Kernel::Refined, false), (Kernel::Refined, true)]
+    {
         let (mut u, mut v, mut w) = (vec![0.0; nt], vec![0.0; nt], vec![0.0; nt]);
         induce_with(
             kernel,
             &s,
-            Targets {
-                x: &x,
-                y: &y,
-                z: &z,
-            },
-            VelocitiesMut {
-                u: &mut u,
-                v: &mut v,
-                w: &mut w,
-            },
+            Targets { x: &x, y: &y, z: &z },
+            VelocitiesMut { u: &mut u, v: &mut v, w: &mut w },
             delta,
             parallel,
         );
@@ -296,14 +224,7 @@ fn impulsive(
     let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
     let mut out = Vec::new();
     for _ in 0..steps {
-        step(
-            &c.lat,
-            &mut state,
-            &inputs(c, 1.0, &[], &[], dt),
-            set,
-            &mut ws,
-        )
-        .expect("step");
+        step(&c.lat, &mut state, &inputs(c, 1.0, &[], &[], dt), set, &mut ws).expect("step");
         let mut sec = Vector3::zeros();
         for i in 0..m {
             sec += ws.forces.panel[i * n + mid - 1] + ws.forces.panel[i * n + mid];
@@ -362,14 +283,7 @@ fn plunge(k: f64, m: usize, n: usize, cycles: usize, wake_chords: f64) -> ((f64,
         for v in c.vel.iter_mut() {
             *v = Vector3::new(0.0, 0.0, zd);
         }
-        step(
-            &c.lat,
-            &mut state,
-            &inputs(&c, u, &[], &[], dt),
-            &set,
-            &mut ws,
-        )
-        .expect("step");
+        step(&c.lat, &mut state, &inputs(&c, u, &[], &[], dt), &set, &mut ws).expect("step");
         if s > (cycles - 1) * steps_per_cycle {
             let mut l = 0.0;
             for i in 0..m {
@@ -402,29 +316,18 @@ fn gust_response(m: usize, n: usize, s_end: f64) -> Vec<(f64, f64)> {
     let (u, chord, w0) = (1.0f64, 1.0f64, 1e-3f64);
     let w = RigidWing::with_aspect_ratio(1000.0, chord, 0.0, n, true);
     let c = rigid(w, m, &[]);
-    let ws_ = RigidWing {
-        alpha: (w0 / u).atan(),
-        ..w
-    };
+    let ws_ = RigidWing { alpha: (w0 / u).atan(), ..w };
     let cs = rigid(ws_, m, &[]);
     let nn = c.lat.n_stations - 1;
     let mid = nn / 2;
     let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
-    let sec = |f: &[Vector3<f64>]| {
-        (0..m)
-            .map(|i| f[i * nn + mid - 1].z + f[i * nn + mid].z)
-            .sum::<f64>()
-            / width
-    };
+    let sec =
+        |f: &[Vector3<f64>]| (0..m).map(|i| f[i * nn + mid - 1].z + f[i * nn + mid].z).sum::<f64>() / width;
     let st = solve_steady(&cs.lat, &inputs(&cs, u, &[], &[], 0.0), &set).expect("steady");
     let l_st = sec(&st.forces.panel);
     let y_le = w.elastic_axis * chord;
     let gust = move |p: &Vector3<f64>, t: f64| {
-        if p.y >= y_le - u * t {
-            Vector3::new(0.0, 0.0, w0)
-        } else {
-            Vector3::zeros()
-        }
+        if p.y >= y_le - u * t { Vector3::new(0.0, 0.0, w0) } else { Vector3::zeros() }
     };
     let dt = chord / (m as f64 * u);
     let steps = (s_end * chord / 2.0 / (u * dt)).ceil() as usize;
@@ -458,17 +361,10 @@ fn gust_response(m: usize, n: usize, s_end: f64) -> Vec<(f64, f64)> {
 fn katz_plotkin_impulsive_start_ar8() {
     let set = UvlmSettings::default();
     let m = 8;
-    let c = rigid(
-        RigidWing::with_aspect_ratio(8.0, 1.0, 5f64.to_radians(), 24, false),
-        m,
-        &[],
-    );
+    let c = rigid(RigidWing::with_aspect_ratio(8.0, 1.0, 5f64.to_radians(), 24, false), m, &[]);
     let dt = 1.0 / m as f64;
     let h = impulsive(&c, &set, dt, (9.5 * m as f64) as usize, 80);
-    let cl: Vec<(f64, f64)> = h
-        .iter()
-        .map(|(t, f, _)| (*t, f.z / (q(&set, 1.0) * c.area)))
-        .collect();
+    let cl: Vec<(f64, f64)> = h.iter().map(|(t, f, _)| (*t, f.z / (q(&set, 1.0) * c.area))).collect();
     let interp = |s: f64| {
         let k = cl.iter().position(|(t, _)| *t >= s).expect("time reached");
         let (t0, c0) = cl[k - 1];
@@ -483,11 +379,7 @@ fn katz_plotkin_impulsive_start_ar8() {
         (9.03, 0.4025, 0.03),
     ] {
         let err = (interp(s) - r) / r;
-        println!(
-            "K&P Ut/c = {s}: CL {:.4} vs {r}: {:+.2} %",
-            interp(s),
-            100.0 * err
-        );
+        println!("K&P Ut/c = {s}: CL {:.4} vs {r}: {:+.2} %", interp(s), 100.0 * err);
         assert!(err.abs() < tol, "Ut/c {s}: {} vs {r}", interp(s));
     }
 }
@@ -500,18 +392,13 @@ fn katz_plotkin_impulsive_start_ar8() {
 fn wagner_indicial_lift() {
     let set = UvlmSettings::default();
     let (m, n, alpha) = (8, 8, 1e-3);
-    let c = rigid(
-        RigidWing::with_aspect_ratio(1000.0, 1.0, alpha, n, true),
-        m,
-        &[],
-    );
+    let c = rigid(RigidWing::with_aspect_ratio(1000.0, 1.0, alpha, n, true), m, &[]);
     let st = solve_steady(&c.lat, &inputs(&c, 1.0, &[], &[], 0.0), &set).expect("steady");
     let mid = n / 2;
     let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
-    let l_st = (0..m)
-        .map(|i| st.forces.panel[i * n + mid - 1].z + st.forces.panel[i * n + mid].z)
-        .sum::<f64>()
-        / width;
+    let l_st =
+        (0..m).map(|i| st.forces.panel[i * n + mid - 1].z + st.forces.panel[i * n + mid].z).sum::<f64>()
+            / width;
     let dt = 1.0 / m as f64;
     let h = impulsive(&c, &set, dt, (20.0 / dt) as usize, (25.0 / dt) as usize);
     let mut worst: (f64, f64) = (0.0, 0.0);
@@ -524,11 +411,7 @@ fn wagner_indicial_lift() {
             }
         }
     }
-    println!(
-        "Wagner: worst error for s ≥ 6: {:+.2} % at s = {}",
-        100.0 * worst.1,
-        worst.0
-    );
+    println!("Wagner: worst error for s ≥ 6: {:+.2} % at s = {}", 100.0 * worst.1, worst.0);
     assert!(worst.1.abs() < 0.02);
 }
 
@@ -569,11 +452,7 @@ fn kussner_sharp_edged_gust() {
             }
         }
     }
-    println!(
-        "Küssner: worst error for s ≥ 4: {:+.2} % at s = {}",
-        100.0 * worst.1,
-        worst.0
-    );
+    println!("Küssner: worst error for s ≥ 4: {:+.2} % at s = {}", 100.0 * worst.1, worst.0);
     assert!(worst.1.abs() < 0.05);
 }
 
@@ -587,28 +466,20 @@ fn flap_lift_increment_thin_aerofoil() {
     let set = UvlmSettings::default();
     let (m, n) = (16, 8);
     let w = RigidWing::with_aspect_ratio(1000.0, 1.0, 0.0, n, true);
-    let cs = [ControlSurfaceSpec {
-        station_start: 0,
-        station_end: n,
-        hinge_fraction: 0.75,
-    }];
+    let cs = [ControlSurfaceSpec { station_start: 0, station_end: n, hinge_fraction: 0.75 }];
     let c = rigid(w, m, &cs);
     let beta = 1f64.to_radians();
     let sol = solve_steady(&c.lat, &inputs(&c, 1.0, &[beta], &[0.0], 0.0), &set).expect("steady");
     let mid = n / 2;
     let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
-    let l = (0..m)
-        .map(|i| sol.forces.panel[i * n + mid - 1].z + sol.forces.panel[i * n + mid].z)
-        .sum::<f64>()
-        / width;
+    let l =
+        (0..m).map(|i| sol.forces.panel[i * n + mid - 1].z + sol.forces.panel[i * n + mid].z).sum::<f64>()
+            / width;
     let cl = l / q(&set, 1.0);
     let th = (1.0f64 - 2.0 * 0.75).acos();
     let ta = 2.0 * (std::f64::consts::PI - th + th.sin()) * beta;
     let err = (cl - ta) / ta;
-    println!(
-        "flap: ΔCl {cl:.5} vs thin aerofoil {ta:.5}: {:+.2} %",
-        100.0 * err
-    );
+    println!("flap: ΔCl {cl:.5} vs thin aerofoil {ta:.5}: {:+.2} %", 100.0 * err);
     assert!(err.abs() < 0.10);
 }
 
@@ -620,11 +491,8 @@ fn flap_lift_increment_thin_aerofoil() {
 fn control_surface_ends_are_exact_and_superpose() {
     let set = UvlmSettings::default();
     let w = RigidWing::with_aspect_ratio(10.0, 1.0, 2f64.to_radians(), 20, false);
-    let cs = |a: usize, b: usize| ControlSurfaceSpec {
-        station_start: a,
-        station_end: b,
-        hinge_fraction: 0.75,
-    };
+    let cs =
+        |a: usize, b: usize| ControlSurfaceSpec { station_start: a, station_end: b, hinge_fraction: 0.75 };
     let lift = |spec: &[ControlSurfaceSpec], beta: &[f64]| {
         let c = rigid(w, 4, spec);
         let rate = vec![0.0; beta.len()];
@@ -658,22 +526,12 @@ fn antisymmetric_ailerons_roll_without_lift_change() {
     let set = UvlmSettings::default();
     let w = RigidWing::with_aspect_ratio(16.0, 1.0, 3f64.to_radians(), 32, false);
     let spec = [
-        ControlSurfaceSpec {
-            station_start: 0,
-            station_end: 8,
-            hinge_fraction: 0.75,
-        },
-        ControlSurfaceSpec {
-            station_start: 24,
-            station_end: 32,
-            hinge_fraction: 0.75,
-        },
+        ControlSurfaceSpec { station_start: 0, station_end: 8, hinge_fraction: 0.75 },
+        ControlSurfaceSpec { station_start: 24, station_end: 32, hinge_fraction: 0.75 },
     ];
     let c = rigid(w, 4, &spec);
     let run = |beta: [f64; 2]| {
-        solve_steady(&c.lat, &inputs(&c, 10.0, &beta, &[0.0, 0.0], 0.0), &set)
-            .expect("steady")
-            .forces
+        solve_steady(&c.lat, &inputs(&c, 10.0, &beta, &[0.0, 0.0], 0.0), &set).expect("steady").forces
     };
     let f0 = run([0.0, 0.0]);
     let b = 1e-3;

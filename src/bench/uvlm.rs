@@ -9,8 +9,8 @@ use nalgebra::Vector3;
 use super::BenchReport;
 use crate::uvlm::biot_savart::{Kernel, Segments, Targets, VelocitiesMut, induce_with};
 use crate::uvlm::{
-    ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace,
-    solve_steady, step,
+    ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace, solve_steady,
+    step,
 };
 
 /// Smallest wall time (s) of `reps` runs of `f`.
@@ -31,11 +31,7 @@ fn kernel(kernel: Kernel, parallel: bool) -> f64 {
     for k in 0..ns {
         let x = (k % 65) as f64 * 0.5 - 16.0;
         let y = -((k / 65) as f64) * 0.25;
-        s.push(
-            [x, y, 0.01 * (k as f64).sin()],
-            [x + 0.5, y, 0.0],
-            1.0 + 1e-3 * k as f64,
-        );
+        s.push([x, y, 0.01 * (k as f64).sin()], [x + 0.5, y, 0.0], 1.0 + 1e-3 * k as f64);
     }
     let tx: Vec<f64> = (0..nt).map(|k| (k % 64) as f64 * 0.5 - 15.9).collect();
     let ty: Vec<f64> = (0..nt).map(|k| -((k / 64) as f64) * 0.25 - 0.1).collect();
@@ -45,16 +41,8 @@ fn kernel(kernel: Kernel, parallel: bool) -> f64 {
         induce_with(
             kernel,
             &s,
-            Targets {
-                x: &tx,
-                y: &ty,
-                z: &tz,
-            },
-            VelocitiesMut {
-                u: &mut u,
-                v: &mut v,
-                w: &mut w,
-            },
+            Targets { x: &tx, y: &ty, z: &tz },
+            VelocitiesMut { u: &mut u, v: &mut v, w: &mut w },
             1e-4,
             parallel,
         );
@@ -78,16 +66,8 @@ fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error>
     };
     let sections = wing.sections();
     let cs = [
-        ControlSurfaceSpec {
-            station_start: 0,
-            station_end: 8,
-            hinge_fraction: 0.75,
-        },
-        ControlSurfaceSpec {
-            station_start: 56,
-            station_end: 64,
-            hinge_fraction: 0.75,
-        },
+        ControlSurfaceSpec { station_start: 0, station_end: 8, hinge_fraction: 0.75 },
+        ControlSurfaceSpec { station_start: 56, station_end: 64, hinge_fraction: 0.75 },
     ];
     let lat = Lattice::new(m, &sections, &cs)?;
     let nv = (m + 1) * (n + 1);
@@ -108,11 +88,7 @@ fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error>
         gust: None,
         dt: chord / (m as f64 * speed),
     };
-    let settings = UvlmSettings {
-        rho: 0.08891,
-        free_wake,
-        ..UvlmSettings::default()
-    };
+    let settings = UvlmSettings { rho: 0.08891, free_wake, ..UvlmSettings::default() };
     let sol = solve_steady(&lat, &inputs, &settings)?;
     let mut state = UvlmState::from_steady(&lat, &sol, &inputs, rows)?;
     // Make every wake circulation differ, so that no edge has a zero net circulation and
@@ -136,10 +112,7 @@ fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error>
                 *p = p0 + Vector3::new(0.0, 0.0, a * (p0.x / 16.0).powi(2));
             }
         }
-        let inp = Inputs {
-            surface: &moved,
-            ..inputs
-        };
+        let inp = Inputs { surface: &moved, ..inputs };
         let t = Instant::now();
         step(&lat, &mut state, &inp, &settings, &mut ws)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
@@ -152,22 +125,10 @@ fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error>
 pub fn run() -> Result<BenchReport, crate::Error> {
     let unit = "M segment evaluations/s";
     let mut r = BenchReport::default();
-    r.push(
-        "kernel_mevals_per_s_1core",
-        kernel(Kernel::Exact, false),
-        unit,
-    );
+    r.push("kernel_mevals_per_s_1core", kernel(Kernel::Exact, false), unit);
     r.push("kernel_mevals_per_s_all", kernel(Kernel::Exact, true), unit);
-    r.push(
-        "kernel_refined_mevals_per_s_1core",
-        kernel(Kernel::Refined, false),
-        unit,
-    );
-    r.push(
-        "kernel_refined_mevals_per_s_all",
-        kernel(Kernel::Refined, true),
-        unit,
-    );
+    r.push("kernel_refined_mevals_per_s_1core", kernel(Kernel::Refined, false), unit);
+    r.push("kernel_refined_mevals_per_s_all", kernel(Kernel::Refined, true), unit);
     r.push("threads", rayon::current_num_threads() as f64, "");
     let (free, free_med) = paper_step(true, false)?;
     let (pres, pres_med) = paper_step(false, false)?;
@@ -176,11 +137,7 @@ pub fn run() -> Result<BenchReport, crate::Error> {
     r.push("prescribed_wake_step_ms", pres, "ms (best)");
     r.push("free_wake_step_ms_median", free_med, "ms");
     r.push("prescribed_wake_step_ms_median", pres_med, "ms");
-    r.push(
-        "prescribed_wake_moving_step_ms",
-        mov,
-        "ms (best, AIC rebuilt + LU)",
-    );
+    r.push("prescribed_wake_moving_step_ms", mov, "ms (best, AIC rebuilt + LU)");
     r.push("prescribed_wake_moving_step_ms_median", mov_med, "ms");
     Ok(r)
 }

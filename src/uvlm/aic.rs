@@ -48,16 +48,8 @@ pub fn assemble(
         };
         for i in 0..=rings {
             for pc in 0..nc {
-                let plus = if i < rings {
-                    ring_unknown(lat, i, pc)
-                } else {
-                    None
-                };
-                let minus = if i > 0 {
-                    ring_unknown(lat, i - 1, pc)
-                } else {
-                    None
-                };
+                let plus = if i < rings { ring_unknown(lat, i, pc) } else { None };
+                let minus = if i > 0 { ring_unknown(lat, i - 1, pc) } else { None };
                 if plus.is_none() && minus.is_none() {
                     continue;
                 }
@@ -73,16 +65,8 @@ pub fn assemble(
                 break;
             }
             for vc in 0..=nc {
-                let plus = if vc > 0 {
-                    ring_unknown(lat, i, vc - 1)
-                } else {
-                    None
-                };
-                let minus = if vc < nc {
-                    ring_unknown(lat, i, vc)
-                } else {
-                    None
-                };
+                let plus = if vc > 0 { ring_unknown(lat, i, vc - 1) } else { None };
+                let minus = if vc < nc { ring_unknown(lat, i, vc) } else { None };
                 if plus.is_none() && minus.is_none() {
                     continue;
                 }
@@ -111,10 +95,7 @@ pub struct AicLu {
 
 impl std::fmt::Debug for AicLu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("AicLu")
-            .field("n", &self.n)
-            .field("factored", &self.factored)
-            .finish()
+        f.debug_struct("AicLu").field("n", &self.n).field("factored", &self.factored).finish()
     }
 }
 
@@ -150,11 +131,7 @@ impl AicLu {
             min_pivot = min_pivot.min(self.a[i * n + i].abs());
         }
         self.factored = min_pivot.is_finite() && min_pivot > 0.0;
-        if self.factored {
-            Ok(())
-        } else {
-            Err(UvlmError::SingularAic)
-        }
+        if self.factored { Ok(()) } else { Err(UvlmError::SingularAic) }
     }
 
     /// Solve `A x = rhs` in place.

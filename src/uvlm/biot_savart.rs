@@ -274,13 +274,7 @@ pub enum Kernel {
 
 /// Add to `out` the velocity induced at `targets` by all segments in `s`, with core radius
 /// `core_radius` (m), using the exact kernel. See [`induce_with`].
-pub fn induce(
-    s: &Segments,
-    targets: Targets<'_>,
-    out: VelocitiesMut<'_>,
-    core_radius: f64,
-    parallel: bool,
-) {
+pub fn induce(s: &Segments, targets: Targets<'_>, out: VelocitiesMut<'_>, core_radius: f64, parallel: bool) {
     induce_with(Kernel::Exact, s, targets, out, core_radius, parallel);
 }
 
@@ -296,14 +290,8 @@ pub fn induce_with(
     parallel: bool,
 ) {
     let n = targets.x.len();
-    assert!(
-        targets.y.len() == n && targets.z.len() == n,
-        "target length"
-    );
-    assert!(
-        out.u.len() == n && out.v.len() == n && out.w.len() == n,
-        "output length"
-    );
+    assert!(targets.y.len() == n && targets.z.len() == n, "target length");
+    assert!(out.u.len() == n && out.v.len() == n && out.w.len() == n, "output length");
     let delta2 = core_radius * core_radius;
     if n == 0 || s.is_empty() {
         return;
@@ -375,10 +363,7 @@ mod tests {
             1.0,
             0.0,
         );
-        assert!(
-            (v.y + 1.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9,
-            "{v}"
-        );
+        assert!((v.y + 1.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9, "{v}");
     }
 
     #[test]

@@ -143,20 +143,8 @@ fn remove_sliver_pair_interaction(
             let ml = (la + lb) * 0.5;
             let mr = (ra + rb) * 0.5;
             let k = super::biot_savart::FRAC_1_4PI;
-            let vl = super::biot_savart::segment_velocity(
-                ml.into(),
-                ra.into(),
-                rb.into(),
-                gr * k,
-                delta2,
-            );
-            let vr = super::biot_savart::segment_velocity(
-                mr.into(),
-                la.into(),
-                lb.into(),
-                gl * k,
-                delta2,
-            );
+            let vl = super::biot_savart::segment_velocity(ml.into(), ra.into(), rb.into(), gr * k, delta2);
+            let vr = super::biot_savart::segment_velocity(mr.into(), la.into(), lb.into(), gl * k, delta2);
             ws.mu[el] -= vl[0];
             ws.mv[el] -= vl[1];
             ws.mw[el] -= vl[2];
@@ -194,16 +182,8 @@ pub fn evaluate(
     induce_with(
         inp.kernel,
         inp.sources,
-        Targets {
-            x: &ws.mx,
-            y: &ws.my,
-            z: &ws.mz,
-        },
-        VelocitiesMut {
-            u: &mut ws.mu,
-            v: &mut ws.mv,
-            w: &mut ws.mw,
-        },
+        Targets { x: &ws.mx, y: &ws.my, z: &ws.mz },
+        VelocitiesMut { u: &mut ws.mu, v: &mut ws.mv, w: &mut ws.mw },
         inp.core_radius,
         inp.parallel,
     );
@@ -270,11 +250,7 @@ pub fn evaluate(
             }
         }
     }
-    for (f, mo) in out
-        .station_force
-        .iter_mut()
-        .zip(out.station_moment.iter_mut())
-    {
+    for (f, mo) in out.station_force.iter_mut().zip(out.station_moment.iter_mut()) {
         *f = Vector3::zeros();
         *mo = Vector3::zeros();
     }

@@ -95,9 +95,7 @@ impl Lattice {
     ) -> Result<Self, UvlmError> {
         let n_stations = reference.len();
         if m == 0 || n_stations < 2 {
-            return Err(UvlmError::InvalidLattice(
-                "need m ≥ 1 and at least two stations".into(),
-            ));
+            return Err(UvlmError::InvalidLattice("need m ≥ 1 and at least two stations".into()));
         }
         let mut hinge: Option<f64> = None;
         for cs in control_surfaces {
@@ -108,9 +106,7 @@ impl Lattice {
                 )));
             }
             if !(cs.hinge_fraction > 0.0 && cs.hinge_fraction < 1.0) {
-                return Err(UvlmError::InvalidLattice(
-                    "hinge fraction not in (0, 1)".into(),
-                ));
+                return Err(UvlmError::InvalidLattice("hinge fraction not in (0, 1)".into()));
             }
             if let Some(h) = hinge
                 && (h - cs.hinge_fraction).abs() > 1e-12
@@ -150,33 +146,17 @@ impl Lattice {
         let mut panel_interval = Vec::with_capacity(n_stations + 2 * control_surfaces.len());
         for j in 0..n_stations {
             let left = if j > 0 { interval_cs[j - 1] } else { None };
-            let right = if j + 1 < n_stations {
-                interval_cs[j]
-            } else {
-                None
-            };
+            let right = if j + 1 < n_stations { interval_cs[j] } else { None };
             if j == 0 {
-                columns.push(VertexColumn {
-                    station: j,
-                    surface: right,
-                });
+                columns.push(VertexColumn { station: j, surface: right });
             } else if j + 1 == n_stations || left == right {
-                columns.push(VertexColumn {
-                    station: j,
-                    surface: left,
-                });
+                columns.push(VertexColumn { station: j, surface: left });
                 panel_interval.push(Some(j - 1));
             } else {
                 // A control-surface end inside the span: double the column.
-                columns.push(VertexColumn {
-                    station: j,
-                    surface: left,
-                });
+                columns.push(VertexColumn { station: j, surface: left });
                 panel_interval.push(Some(j - 1));
-                columns.push(VertexColumn {
-                    station: j,
-                    surface: right,
-                });
+                columns.push(VertexColumn { station: j, surface: right });
                 panel_interval.push(None);
             }
         }
@@ -186,11 +166,7 @@ impl Lattice {
             let s = b.position - a.position;
             let e1 = a.axes.column(1) + b.axes.column(1);
             let e2 = a.axes.column(2) + b.axes.column(2);
-            if s.cross(&e1).dot(&e2) >= 0.0 {
-                1.0
-            } else {
-                -1.0
-            }
+            if s.cross(&e1).dot(&e2) >= 0.0 { 1.0 } else { -1.0 }
         };
         Ok(Self {
             m,
@@ -273,14 +249,7 @@ pub struct RigidWing {
 impl RigidWing {
     /// Full-span wing of aspect ratio `ar` (span = ar·chord).
     pub fn with_aspect_ratio(ar: f64, chord: f64, alpha: f64, n_span: usize, cosine: bool) -> Self {
-        Self {
-            span: ar * chord,
-            chord,
-            alpha,
-            n_span,
-            cosine,
-            elastic_axis: 0.25,
-        }
+        Self { span: ar * chord, chord, alpha, n_span, cosine, elastic_axis: 0.25 }
     }
 
     /// Sections from the left tip (x = −span/2) to the right tip, reference points on the
@@ -291,11 +260,7 @@ impl RigidWing {
         (0..=self.n_span)
             .map(|j| {
                 let t = j as f64 / self.n_span as f64;
-                let eta = if self.cosine {
-                    -0.5 * (std::f64::consts::PI * t).cos()
-                } else {
-                    t - 0.5
-                };
+                let eta = if self.cosine { -0.5 * (std::f64::consts::PI * t).cos() } else { t - 0.5 };
                 Section {
                     position: Vector3::new(eta * self.span, 0.0, 0.0),
                     axes,
@@ -314,11 +279,7 @@ mod tests {
     #[test]
     fn hinge_is_a_chordwise_edge_and_ends_are_doubled() {
         let w = RigidWing::with_aspect_ratio(8.0, 1.0, 0.0, 8, false);
-        let cs = ControlSurfaceSpec {
-            station_start: 2,
-            station_end: 5,
-            hinge_fraction: 0.75,
-        };
+        let cs = ControlSurfaceSpec { station_start: 2, station_end: 5, hinge_fraction: 0.75 };
         let lat = Lattice::new(4, &w.sections(), &[cs]).unwrap();
         assert_eq!(lat.hinge_row, Some(3));
         assert!((lat.chord_fractions[3] - 0.75).abs() < 1e-15);

@@ -129,9 +129,7 @@ impl Inputs<'_> {
             )));
         }
         if self.reference_points.len() != lat.n_stations {
-            return Err(UvlmError::InputSize(
-                "one reference point per station".into(),
-            ));
+            return Err(UvlmError::InputSize("one reference point per station".into()));
         }
         let ncs = lat.control_surfaces.len();
         if self.deflection.len() != ncs || self.deflection_rate.len() != ncs {

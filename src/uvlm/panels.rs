@@ -26,13 +26,7 @@ impl VertexGrid {
     /// Zero grid of `rows × cols`.
     pub fn new(rows: usize, cols: usize) -> Self {
         let n = rows * cols;
-        Self {
-            rows,
-            cols,
-            x: vec![0.0; n],
-            y: vec![0.0; n],
-            z: vec![0.0; n],
-        }
+        Self { rows, cols, x: vec![0.0; n], y: vec![0.0; n], z: vec![0.0; n] }
     }
 
     /// Vertex `(i, j)` as an array (m).
@@ -121,22 +115,11 @@ impl BoundGeometry {
                 self.surface_vel[i * nc + c] = station_vel[i * ns + col.station];
             }
         }
-        deflect(
-            lat,
-            station_pos,
-            &mut self.surface,
-            &mut self.surface_vel,
-            beta,
-            beta_dot,
-        );
+        deflect(lat, station_pos, &mut self.surface, &mut self.surface_vel, beta, beta_dot);
         // Rings: a quarter panel aft; the last row a quarter of the last panel behind the TE.
         for c in 0..nc {
             for i in 0..=m {
-                let (i0, i1, f) = if i < m {
-                    (i, i + 1, 0.25)
-                } else {
-                    (m - 1, m, 1.25)
-                };
+                let (i0, i1, f) = if i < m { (i, i + 1, 0.25) } else { (m - 1, m, 1.25) };
                 let p0 = self.surface[i0 * nc + c];
                 let p1 = self.surface[i1 * nc + c];
                 let v0 = self.surface_vel[i0 * nc + c];
@@ -162,8 +145,7 @@ impl BoundGeometry {
                 let w01 = self.surface_vel[i * nc + pc + 1];
                 let w10 = self.surface_vel[(i + 1) * nc + pc];
                 let w11 = self.surface_vel[(i + 1) * nc + pc + 1];
-                self.colloc_vel[u] =
-                    ((w00 + (w10 - w00) * 0.75) + (w01 + (w11 - w01) * 0.75)) * 0.5;
+                self.colloc_vel[u] = ((w00 + (w10 - w00) * 0.75) + (w01 + (w11 - w01) * 0.75)) * 0.5;
                 let d = (p11 - p00).cross(&(p01 - p10));
                 let dn = d.norm();
                 self.normal[u] = if dn > 0.0 { d / dn } else { Vector3::zeros() };

@@ -77,18 +77,10 @@ pub unsafe fn block_refined(
             let cz = _mm512_fmsub_pd($r0x, r1y, _mm512_mul_pd($r0y, r1x));
             let s1 = _mm512_fmadd_pd(r1x, r1x, _mm512_fmadd_pd(r1y, r1y, _mm512_mul_pd(r1z, r1z)));
             let s2 = _mm512_fmadd_pd(r2x, r2x, _mm512_fmadd_pd(r2y, r2y, _mm512_mul_pd(r2z, r2z)));
-            let d1 = _mm512_fmadd_pd(
-                $r0x,
-                r1x,
-                _mm512_fmadd_pd($r0y, r1y, _mm512_mul_pd($r0z, r1z)),
-            );
+            let d1 = _mm512_fmadd_pd($r0x, r1x, _mm512_fmadd_pd($r0y, r1y, _mm512_mul_pd($r0z, r1z)));
             // r0·r2 as a true dot product: |d2/|r2|| ≤ |r0| even when r2 is ~0 (a target at
             // the end point b), so the clamped reciprocal square root cannot blow it up.
-            let d2 = _mm512_fmadd_pd(
-                $r0x,
-                r2x,
-                _mm512_fmadd_pd($r0y, r2y, _mm512_mul_pd($r0z, r2z)),
-            );
+            let d2 = _mm512_fmadd_pd($r0x, r2x, _mm512_fmadd_pd($r0y, r2y, _mm512_mul_pd($r0z, r2z)));
             let c2 = _mm512_fmadd_pd(cx, cx, _mm512_fmadd_pd(cy, cy, _mm512_mul_pd(cz, cz)));
             // 1/|r1|, 1/|r2|: rsqrt14 + two Newton steps y ← y (3/2 − (s/2) y²).
             let s1 = _mm512_max_pd(s1, tiny_r2);
@@ -136,16 +128,8 @@ pub unsafe fn block_refined(
                 _mm512_maskz_loadu_pd(m1, pz.as_ptr().wrapping_add(t + 8)),
             )
         };
-        let (mut au0, mut av0, mut aw0) = (
-            _mm512_setzero_pd(),
-            _mm512_setzero_pd(),
-            _mm512_setzero_pd(),
-        );
-        let (mut au1, mut av1, mut aw1) = (
-            _mm512_setzero_pd(),
-            _mm512_setzero_pd(),
-            _mm512_setzero_pd(),
-        );
+        let (mut au0, mut av0, mut aw0) = (_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd());
+        let (mut au1, mut av1, mut aw1) = (_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd());
         for k in 0..ns {
             let ax = _mm512_set1_pd(sax[k]);
             let ay = _mm512_set1_pd(say[k]);
@@ -206,15 +190,8 @@ mod tests {
             // Within ~30 segment lengths: farther out, both forms lose digits to the cancellation in
             // r0·(r1/|r1| − r2/|r2|) (conditioning ∝ (distance/length)²), not to the refinement.
             let scale = 10f64.powf(3.0 * rnd());
-            let p: Vec<[f64; 3]> = (0..11)
-                .map(|_| {
-                    [
-                        a[0] + rnd() * scale,
-                        a[1] + rnd() * scale,
-                        a[2] + rnd() * scale,
-                    ]
-                })
-                .collect();
+            let p: Vec<[f64; 3]> =
+                (0..11).map(|_| [a[0] + rnd() * scale, a[1] + rnd() * scale, a[2] + rnd() * scale]).collect();
             let px: Vec<f64> = p.iter().map(|q| q[0]).collect();
             let py: Vec<f64> = p.iter().map(|q| q[1]).collect();
             let pz: Vec<f64> = p.iter().map(|q| q[2]).collect();
@@ -225,16 +202,13 @@ mod tests {
                 let e = segment_velocity(*q, a, b, s.g[0], delta2);
                 // Natural scale g·|r0|/(|r1||r2|): near the segment's line the velocity itself
                 // is small and both forms of c = r1 × r2 carry the same absolute rounding.
-                let n1 =
-                    ((q[0] - a[0]).powi(2) + (q[1] - a[1]).powi(2) + (q[2] - a[2]).powi(2)).sqrt();
-                let n2 =
-                    ((q[0] - b[0]).powi(2) + (q[1] - b[1]).powi(2) + (q[2] - b[2]).powi(2)).sqrt();
+                let n1 = ((q[0] - a[0]).powi(2) + (q[1] - a[1]).powi(2) + (q[2] - a[2]).powi(2)).sqrt();
+                let n2 = ((q[0] - b[0]).powi(2) + (q[1] - b[1]).powi(2) + (q[2] - b[2]).powi(2)).sqrt();
                 let l = (s.l2[0]).sqrt();
                 // Far out, r0·(r1/|r1| − r2/|r2|) cancels like |r0|/|r|: both forms then lose
                 // digits in proportion to |r|/|r0| (conditioning, not refinement error).
                 let mag = s.g[0].abs() * l / (n1 * n2) * (1.0 + n1.max(n2) / l);
-                let d =
-                    ((u[k] - e[0]).powi(2) + (v[k] - e[1]).powi(2) + (w[k] - e[2]).powi(2)).sqrt();
+                let d = ((u[k] - e[0]).powi(2) + (v[k] - e[1]).powi(2) + (w[k] - e[2]).powi(2)).sqrt();
                 if mag > 0.0 {
                     worst = worst.max(d / mag);
                 }
@@ -246,18 +220,7 @@ mod tests {
         s.push([0.0; 3], [1.0, 0.0, 0.0], 1.0);
         let (mut u, mut v, mut w) = ([0.0; 2], [0.0; 2], [0.0; 2]);
         // SAFETY: AVX-512F checked by `available`.
-        unsafe {
-            block_refined(
-                &[0.0, 0.5],
-                &[0.0; 2],
-                &[0.0; 2],
-                &mut u,
-                &mut v,
-                &mut w,
-                &s,
-                1e-8,
-            )
-        };
+        unsafe { block_refined(&[0.0, 0.5], &[0.0; 2], &[0.0; 2], &mut u, &mut v, &mut w, &s, 1e-8) };
         assert_eq!((u, v, w), ([0.0; 2], [0.0; 2], [0.0; 2]));
     }
 }

@@ -36,13 +36,7 @@ pub fn solve_steady(
     let nvc = nc + 1;
     let n_act = lat.n_active();
     let mut geo = BoundGeometry::new(lat);
-    geo.update(
-        lat,
-        inputs.surface,
-        inputs.surface_velocity,
-        inputs.deflection,
-        inputs.deflection_rate,
-    );
+    geo.update(lat, inputs.surface, inputs.surface_velocity, inputs.deflection, inputs.deflection_rate);
     // Extent of the lattice, for the wake length.
     let (mut lo, mut hi) = (geo.ring[0], geo.ring[0]);
     for p in &geo.ring {
@@ -60,11 +54,7 @@ pub fn solve_steady(
         let te = geo.ring[m * nvc + c];
         let dir = inputs.air_no_gust(&te);
         let dn = dir.norm();
-        let dir = if dn > 0.0 {
-            dir / dn
-        } else {
-            Vector3::new(0.0, -1.0, 0.0)
-        };
+        let dir = if dn > 0.0 { dir / dn } else { Vector3::new(0.0, -1.0, 0.0) };
         grid.set(m + 1, c, &(te + dir * length));
     }
     let mut lu = AicLu::new(n_act);
@@ -107,9 +97,5 @@ pub fn solve_steady(
         kernel: settings.kernel,
     };
     evaluate(lat, &geo, &finp, &mut fws, &mut forces);
-    Ok(SteadySolution {
-        gamma,
-        forces,
-        grid,
-    })
+    Ok(SteadySolution { gamma, forces, grid })
 }

@@ -162,9 +162,7 @@ pub fn step(
 ) -> Result<(), UvlmError> {
     inputs.check(lat)?;
     if state.grid.cols != lat.columns.len() || state.gamma_bound.len() != lat.n_active() {
-        return Err(UvlmError::InputSize(
-            "state does not match the lattice".into(),
-        ));
+        return Err(UvlmError::InputSize("state does not match the lattice".into()));
     }
     let m = lat.m;
     let nc = lat.n_panel_columns();
@@ -176,13 +174,7 @@ pub fn step(
     let delta = settings.core_radius;
 
     // Bound geometry at the new time (needed first for an impulsive start).
-    ws.geo.update(
-        lat,
-        inputs.surface,
-        inputs.surface_velocity,
-        inputs.deflection,
-        inputs.deflection_rate,
-    );
+    ws.geo.update(lat, inputs.surface, inputs.surface_velocity, inputs.deflection, inputs.deflection_rate);
     if state.step == 0 && state.n_wake == 0 {
         for i in 0..=m {
             for c in 0..nvc {
@@ -199,11 +191,7 @@ pub fn step(
         let g = &state.grid;
         for k in 0..nwv {
             let p = Vector3::new(g.x[lo + k], g.y[lo + k], g.z[lo + k]);
-            let a = if settings.free_wake {
-                inputs.air(&p, t_old)
-            } else {
-                inputs.air_no_gust(&p)
-            };
+            let a = if settings.free_wake { inputs.air(&p, t_old) } else { inputs.air_no_gust(&p) };
             wu[k] = a.x;
             wv[k] = a.y;
             ww[k] = a.z;
@@ -214,16 +202,8 @@ pub fn step(
             induce_with(
                 settings.kernel,
                 &ws.segs,
-                Targets {
-                    x: &g.x[lo..lo + nwv],
-                    y: &g.y[lo..lo + nwv],
-                    z: &g.z[lo..lo + nwv],
-                },
-                VelocitiesMut {
-                    u: wu,
-                    v: wv,
-                    w: ww,
-                },
+                Targets { x: &g.x[lo..lo + nwv], y: &g.y[lo..lo + nwv], z: &g.z[lo..lo + nwv] },
+                VelocitiesMut { u: wu, v: wv, w: ww },
                 delta,
                 settings.parallel,
             );
@@ -232,13 +212,7 @@ pub fn step(
     convect(&mut state.grid, m, state.n_wake, &ws.wu, &ws.wv, &ws.ww, dt);
 
     // 2. Shed: the new first wake ring carries the old trailing-edge circulation.
-    state.n_wake = shed(
-        &mut state.grid,
-        &mut state.gamma,
-        m,
-        state.n_wake,
-        state.max_wake,
-    );
+    state.n_wake = shed(&mut state.grid, &mut state.gamma, m, state.n_wake, state.max_wake);
     for i in 0..=m {
         for c in 0..nvc {
             state.grid.set(i, c, &ws.geo.ring[i * nvc + c]);
@@ -258,20 +232,9 @@ pub fn step(
     // 4. Right-hand side: air, body motion and wake-induced normal velocity.
     let n_act = lat.n_active();
     ws.segs.clear();
-    push_edges(
-        &state.grid,
-        m,
-        state.n_wake,
-        &state.gamma[m * nc..],
-        true,
-        &mut ws.segs,
-    );
+    push_edges(&state.grid, m, state.n_wake, &state.gamma[m * nc..], true, &mut ws.segs);
     {
-        let (wu, wv, ww) = (
-            &mut ws.wu[..n_act],
-            &mut ws.wv[..n_act],
-            &mut ws.ww[..n_act],
-        );
+        let (wu, wv, ww) = (&mut ws.wu[..n_act], &mut ws.wv[..n_act], &mut ws.ww[..n_act]);
         wu.fill(0.0);
         wv.fill(0.0);
         ww.fill(0.0);
@@ -279,16 +242,8 @@ pub fn step(
         induce_with(
             settings.kernel,
             &ws.segs,
-            Targets {
-                x: &geo.cx,
-                y: &geo.cy,
-                z: &geo.cz,
-            },
-            VelocitiesMut {
-                u: wu,
-                v: wv,
-                w: ww,
-            },
+            Targets { x: &geo.cx, y: &geo.cy, z: &geo.cz },
+            VelocitiesMut { u: wu, v: wv, w: ww },
             delta,
             settings.parallel,
         );
@@ -303,8 +258,7 @@ pub fn step(
     // 5. Store Γ, dΓ/dt by BDF2 (the state before t = 0 is at rest).
     for u in 0..n_act {
         let g = ws.rhs[u];
-        ws.gamma_dot[u] =
-            (3.0 * g - 4.0 * state.gamma_bound[u] + state.gamma_bound_prev[u]) / (2.0 * dt);
+        ws.gamma_dot[u] = (3.0 * g - 4.0 * state.gamma_bound[u] + state.gamma_bound_prev[u]) / (2.0 * dt);
     }
     state.gamma_bound_prev.copy_from_slice(&state.gamma_bound);
     state.gamma_bound.copy_from_slice(&ws.rhs);
@@ -319,14 +273,7 @@ pub fn step(
 
     // 6. Forces at t_new with all induced velocities.
     ws.segs.clear();
-    push_edges(
-        &state.grid,
-        0,
-        m + state.n_wake,
-        &state.gamma,
-        true,
-        &mut ws.segs,
-    );
+    push_edges(&state.grid, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
     let air = |p: &Vector3<f64>| inputs.air(p, t_new);
     let finp = ForceInputs {
         rho: settings.rho,

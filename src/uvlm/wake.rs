@@ -8,15 +8,7 @@ use super::panels::VertexGrid;
 
 /// Move wake vertex rows `M ..= M + n_wake` by `velocity · dt` (SoA velocities of those
 /// rows, m/s; dt in s).
-pub fn convect(
-    grid: &mut VertexGrid,
-    m: usize,
-    n_wake: usize,
-    u: &[f64],
-    v: &[f64],
-    w: &[f64],
-    dt: f64,
-) {
+pub fn convect(grid: &mut VertexGrid, m: usize, n_wake: usize, u: &[f64], v: &[f64], w: &[f64], dt: f64) {
     let lo = m * grid.cols;
     let hi = (m + n_wake + 1) * grid.cols;
     for (k, p) in (lo..hi).enumerate() {
@@ -30,13 +22,7 @@ pub fn convect(
 /// `max_wake` rows), the new first wake ring takes the trailing-edge circulation.
 /// Returns the new number of wake rows. Vertex row M is left for the caller to set to the
 /// new trailing edge.
-pub fn shed(
-    grid: &mut VertexGrid,
-    gamma: &mut [f64],
-    m: usize,
-    n_wake: usize,
-    max_wake: usize,
-) -> usize {
+pub fn shed(grid: &mut VertexGrid, gamma: &mut [f64], m: usize, n_wake: usize, max_wake: usize) -> usize {
     let nvc = grid.cols;
     let nc = nvc - 1;
     let new_n = (n_wake + 1).min(max_wake);
