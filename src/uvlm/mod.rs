@@ -6,6 +6,39 @@
 //! Data flow of one unsteady step (see [`unsteady::step`]):
 //! wake convection → shedding → bound geometry (with deflections) → AIC (refactorised when
 //! the geometry moves) → non-penetration solve → forces.
+//!
+//! # Use from the aeroelastic coupling
+//!
+//! ```
+//! use flexwing::uvlm::*;
+//! use nalgebra::Vector3;
+//!
+//! // Sections at the beam nodes (here a rigid plate), one aileron on stations 12..16.
+//! let wing = RigidWing::with_aspect_ratio(16.0, 1.0, 0.05, 16, false);
+//! let sections = wing.sections();
+//! let ail = ControlSurfaceSpec { station_start: 12, station_end: 16, hinge_fraction: 0.75 };
+//! let lat = Lattice::new(4, &sections, &[ail]).unwrap();
+//! let nv = (lat.m + 1) * lat.n_stations;
+//! let (mut surf, mut vel) = (vec![Vector3::zeros(); nv], vec![Vector3::zeros(); nv]);
+//! lat.surface_from_sections(&sections, &mut surf);
+//! let zero = vec![Vector3::zeros(); lat.n_stations];
+//! lat.surface_velocities_from_sections(&sections, &zero, &zero, &mut vel);
+//! let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+//! let (u, dt) = (25.0, 1.0 / (4.0 * 25.0));
+//! let inputs = Inputs {
+//!     surface: &surf, surface_velocity: &vel, reference_points: &refs,
+//!     free_stream: Vector3::new(0.0, -u, 0.0), frame_angular_velocity: Vector3::zeros(),
+//!     deflection: &[0.02], deflection_rate: &[0.0], gust: None, dt,
+//! };
+//! let settings = UvlmSettings { rho: 0.08891, ..UvlmSettings::default() };
+//! let steady = solve_steady(&lat, &inputs, &settings).unwrap();
+//! let rows = wake_rows(25.0, 1.0, u, dt);
+//! let mut state = UvlmState::from_steady(&lat, &steady, &inputs, rows).unwrap();
+//! let mut ws = UvlmWorkspace::new(&lat, rows);
+//! step(&lat, &mut state, &inputs, &settings, &mut ws).unwrap();
+//! let lift = ws.forces.total_force.z; // N; nodal loads: ws.forces.station_force/_moment
+//! assert!((lift / steady.forces.total_force.z - 1.0).abs() < 1e-2);
+//! ```
 
 pub mod aic;
 pub mod biot_savart;
@@ -22,7 +55,7 @@ pub mod wake;
 pub use forces::AeroForces;
 pub use lattice::{ControlSurfaceSpec, Lattice, RigidWing, Section};
 pub use steady::{SteadySolution, solve_steady};
-pub use unsteady::{UvlmState, UvlmWorkspace, step};
+pub use unsteady::{UvlmState, UvlmWorkspace, step, wake_rows};
 
 use nalgebra::Vector3;
 

@@ -105,6 +105,13 @@ impl UvlmState {
     }
 }
 
+/// Wake rows that reach `wake_chords` chords behind the trailing edge when each row is
+/// shed `dt` (s) apart at `speed` (m/s), for chord `chord` (m); at least 1.
+pub fn wake_rows(wake_chords: f64, chord: f64, speed: f64, dt: f64) -> usize {
+    let rows = (wake_chords * chord / (speed * dt)).ceil();
+    if rows.is_finite() && rows >= 1.0 { rows as usize } else { 1 }
+}
+
 /// Scratch storage for [`step`], sized once per lattice and wake length.
 #[derive(Debug)]
 pub struct UvlmWorkspace {
