@@ -149,6 +149,7 @@ pub fn segment_velocity_reference(
 /// One target block: add to `(u, v, w)` the velocity induced at `(px, py, pz)` by all
 /// segments in `s`. All target slices have the same length (≤ any size).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn block_body(
     px: &[f64],
     py: &[f64],
@@ -296,7 +297,8 @@ pub fn induce_with(
     if n == 0 || s.is_empty() {
         return;
     }
-    let run = |(((bi, u), v), w): (((usize, &mut [f64]), &mut [f64]), &mut [f64])| {
+    type Block<'b> = (((usize, &'b mut [f64]), &'b mut [f64]), &'b mut [f64]);
+    let run = |(((bi, u), v), w): Block<'_>| {
         let lo = bi * TARGET_BLOCK;
         let hi = lo + u.len();
         block_dispatch(
