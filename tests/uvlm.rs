@@ -543,3 +543,49 @@ fn antisymmetric_ailerons_roll_without_lift_change() {
     assert!(dl.abs() < 1e-5, "{dl}");
     assert!(roll < 0.0);
 }
+
+/// Nodal loads for the beam: the station forces sum to the total force, the station
+/// moments plus r_ref × F sum to the total moment, and the panel forces sum to the total
+/// (unsteady step with a deflecting aileron, free wake). Consistency to 1e-12.
+#[test]
+fn nodal_loads_are_consistent() {
+    let set = UvlmSettings { free_wake: true, ..UvlmSettings::default() };
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 4f64.to_radians(), 16, true);
+    let cs = [ControlSurfaceSpec { station_start: 10, station_end: 14, hinge_fraction: 0.75 }];
+    let c = rigid(w, 4, &cs);
+    let mut state = UvlmState::new(&c.lat, 12).expect("state");
+    let mut ws = UvlmWorkspace::new(&c.lat, 12);
+    for k in 0..8 {
+        let beta = [0.02 * k as f64];
+        step(&c.lat, &mut state, &inputs(&c, 10.0, &beta, &[0.8], 0.025), &set, &mut ws).expect("step");
+    }
+    let f = &ws.forces;
+    let sum_f: Vector3<f64> = f.station_force.iter().sum();
+    let sum_p: Vector3<f64> = f.panel.iter().sum();
+    let sum_m: Vector3<f64> =
+        f.station_moment.iter().zip(&f.station_force).zip(&c.refs).map(|((m, fs), r)| m + r.cross(fs)).sum();
+    let scale = f.total_force.norm();
+    let e1 = (sum_f - f.total_force).norm() / scale;
+    let e2 = (sum_p - f.total_force).norm() / scale;
+    let e3 = (sum_m - f.total_moment).norm() / (scale * w.span);
+    println!("nodal loads: force {e1:e}, panels {e2:e}, moment {e3:e}");
+    assert!(e1 < 1e-12 && e2 < 1e-12 && e3 < 1e-12);
+}
+
+/// The free wake stays bounded over a long run and changes the lift of a moderately
+/// loaded plate by little (AR 8 at 5°, 4 × 12, 160 steps, wake truncated at 10 chords):
+/// free and prescribed wake CL agree within 2 % (measured in the test output).
+#[test]
+fn free_wake_long_run_is_bounded() {
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 5f64.to_radians(), 12, false);
+    let c = rigid(w, 4, &[]);
+    let dt = 0.25;
+    let run = |free: bool| {
+        let set = UvlmSettings { free_wake: free, ..UvlmSettings::default() };
+        let h = impulsive(&c, &set, dt, 160, 40);
+        h.last().map(|(_, f, _)| f.z / (q(&set, 1.0) * c.area)).unwrap_or(f64::NAN)
+    };
+    let (free, pres) = (run(true), run(false));
+    println!("long run: CL free {free:.5}, prescribed {pres:.5}");
+    assert!(free.is_finite() && ((free - pres) / pres).abs() < 0.02);
+}

@@ -132,6 +132,7 @@ pub struct UvlmWorkspace {
     pub forces: AeroForces,
     /// Number of AIC factorisations performed.
     pub n_factorisations: usize,
+    max_wake: usize,
 }
 
 impl UvlmWorkspace {
@@ -154,6 +155,7 @@ impl UvlmWorkspace {
             gamma_dot: vec![0.0; n_act],
             forces: AeroForces::new(lat),
             n_factorisations: 0,
+            max_wake,
         }
     }
 }
@@ -170,6 +172,12 @@ pub fn step(
     inputs.check(lat)?;
     if state.grid.cols != lat.columns.len() || state.gamma_bound.len() != lat.n_active() {
         return Err(UvlmError::InputSize("state does not match the lattice".into()));
+    }
+    if ws.max_wake < state.max_wake || ws.geo.area.len() != lat.n_active() {
+        return Err(UvlmError::InputSize("workspace smaller than the state's wake or lattice".into()));
+    }
+    if !(inputs.dt > 0.0 && inputs.dt.is_finite()) {
+        return Err(UvlmError::InputSize(format!("time step must be positive, got {}", inputs.dt)));
     }
     let m = lat.m;
     let nc = lat.n_panel_columns();
