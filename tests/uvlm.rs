@@ -589,3 +589,33 @@ fn free_wake_long_run_is_bounded() {
     println!("long run: CL free {free:.5}, prescribed {pres:.5}");
     assert!(free.is_finite() && ((free - pres) / pres).abs() < 0.02);
 }
+
+/// A hinge modelled as two coincident beam nodes: the zero-width station interval is an
+/// inactive column, the lattice stays continuous, and the forces equal those of the wing
+/// without the duplicated node (to round-off); the two hinge stations share the load.
+#[test]
+fn coincident_hinge_stations_are_supported() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 4f64.to_radians(), 16, false);
+    let base = w.sections();
+    let mut dup = base.clone();
+    dup.insert(8, base[8]);
+    let solve = |sections: &[flexwing::uvlm::Section]| {
+        let lat = Lattice::new(4, sections, &[]).expect("lattice");
+        let nv = (lat.m + 1) * sections.len();
+        let mut surface = vec![Vector3::zeros(); nv];
+        lat.surface_from_sections(sections, &mut surface);
+        let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+        let c = Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: w.span * w.chord };
+        let sol = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set).expect("steady");
+        (sol.forces, c.lat.n_active())
+    };
+    let (f0, n0) = solve(&base);
+    let (f1, n1) = solve(&dup);
+    assert_eq!(n0, n1);
+    let d = (f0.total_force - f1.total_force).norm() / f0.total_force.norm();
+    let split = f1.station_force[8] + f1.station_force[9] - f0.station_force[8];
+    println!("hinge duplicate: total force difference {d:e}, hinge load split error {:e}", split.norm());
+    assert!(d < 1e-12);
+    assert!(split.norm() / f0.station_force[8].norm() < 1e-9);
+}

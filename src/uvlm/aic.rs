@@ -19,9 +19,7 @@ use super::panels::{BoundGeometry, VertexGrid};
 /// Rows `r ≥ M` (a steady wake) map to the trailing-edge panel of the column.
 #[inline]
 pub fn ring_unknown(lat: &Lattice, r: usize, pc: usize) -> Option<usize> {
-    let k = lat.panel_interval[pc]?;
-    let i = r.min(lat.m - 1);
-    Some(i * (lat.n_stations - 1) + k)
+    lat.unknown(r.min(lat.m - 1), pc)
 }
 
 /// Assemble `A` (row-major `n × n`, n = active panels) from the rings in vertex rows

@@ -14,7 +14,8 @@ use super::panels::BoundGeometry;
 /// Forces in the lattice's frame (N, N m).
 #[derive(Debug, Clone, Default)]
 pub struct AeroForces {
-    /// Force on each active panel, index `i · N + k` (chordwise row i, interval k) (N).
+    /// Force on each active panel (N), index [`Lattice::unknown`] / [`Lattice::panel_index`]
+    /// (`i · N + k` for chordwise row i and station interval k when no stations coincide).
     pub panel: Vec<Vector3<f64>>,
     /// Resultant force on each station, length N + 1 (N).
     pub station_force: Vec<Vector3<f64>>,
@@ -129,6 +130,7 @@ fn remove_sliver_pair_interaction(
     let g = |i: usize, j: usize| inp.gamma[i * nc + j];
     let per_row = nc + nvc;
     for (pc, iv) in lat.panel_interval.iter().enumerate() {
+        // control-surface slivers only (zero-width station intervals have coincident edges)
         if iv.is_some() {
             continue;
         }
@@ -166,7 +168,6 @@ pub fn evaluate(
     let m = lat.m;
     let nc = lat.n_panel_columns();
     let nvc = nc + 1;
-    let n = lat.n_stations - 1;
     let ring = &geo.ring;
     let mut e = 0;
     for_each_bound_edge(m, nc, |i0, c0, i1, c1| {
@@ -195,7 +196,7 @@ pub fn evaluate(
         *v = Vector3::zeros();
     }
     let g = |i: usize, j: usize| inp.gamma[i * nc + j];
-    let unknown = |i: usize, pc: usize| lat.panel_interval[pc].map(|k| i * n + k);
+    let unknown = |i: usize, pc: usize| lat.unknown(i, pc);
     let mut e = 0;
     let rho = inp.rho;
     for_each_bound_edge(m, nc, |i0, c0, i1, c1| {

@@ -81,6 +81,12 @@ pub struct Lattice {
     /// +1 if the panel normal `(s × e1)` built from increasing columns points along the
     /// sections' upward normal, −1 otherwise (set from the reference sections).
     pub normal_sign: f64,
+    /// Unknown column of each panel column (length C): `None` for an inactive sliver (a
+    /// control-surface end, or a zero-width interval between coincident stations such as
+    /// the two beam nodes of a hinge).
+    pub col_unknown: Vec<Option<usize>>,
+    /// Number of active panel columns N_a; unknown `(i, pc)` is `i · N_a + col_unknown[pc]`.
+    pub n_active_cols: usize,
 }
 
 impl Lattice {
@@ -160,6 +166,28 @@ impl Lattice {
                 panel_interval.push(None);
             }
         }
+        // Coincident stations (e.g. both nodes of a hinge) give zero-width intervals: their
+        // panel column is inactive, the lattice stays continuous across it.
+        let chord_max = reference.iter().map(|s| s.chord).fold(0.0, f64::max);
+        let mut col_unknown = Vec::with_capacity(panel_interval.len());
+        let mut n_active_cols = 0;
+        for iv in &panel_interval {
+            let active = match iv {
+                Some(k) => {
+                    (reference[k + 1].position - reference[*k].position).norm() > 1e-9 * chord_max.max(1e-300)
+                }
+                None => false,
+            };
+            if active {
+                col_unknown.push(Some(n_active_cols));
+                n_active_cols += 1;
+            } else {
+                col_unknown.push(None);
+            }
+        }
+        if n_active_cols == 0 {
+            return Err(UvlmError::InvalidLattice("no panel of non-zero width".into()));
+        }
         let normal_sign = {
             let a = &reference[0];
             let b = &reference[n_stations - 1];
@@ -177,6 +205,8 @@ impl Lattice {
             panel_interval,
             control_surfaces: control_surfaces.to_vec(),
             normal_sign,
+            col_unknown,
+            n_active_cols,
         })
     }
 
@@ -185,9 +215,23 @@ impl Lattice {
         self.columns.len() - 1
     }
 
-    /// Number of active (unknown) bound panels, M × N.
+    /// Number of active (unknown) bound panels, M × N_a (N_a = N unless stations coincide).
     pub fn n_active(&self) -> usize {
-        self.m * (self.n_stations - 1)
+        self.m * self.n_active_cols
+    }
+
+    /// Unknown (and panel-force) index of chordwise row `i` in panel column `pc`, or `None`
+    /// for an inactive column.
+    #[inline]
+    pub fn unknown(&self, i: usize, pc: usize) -> Option<usize> {
+        self.col_unknown[pc].map(|k| i * self.n_active_cols + k)
+    }
+
+    /// Panel-force index of chordwise row `i` (0 = leading edge) in station interval
+    /// `interval` (between stations `interval` and `interval + 1`), if that panel is active.
+    pub fn panel_index(&self, i: usize, interval: usize) -> Option<usize> {
+        let pc = self.panel_interval.iter().position(|iv| *iv == Some(interval))?;
+        self.unknown(i, pc)
     }
 
     /// Undeflected surface vertices at the stations, row-major `(M + 1) × (N + 1)`:

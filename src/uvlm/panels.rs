@@ -128,11 +128,9 @@ impl BoundGeometry {
                 self.ring_vel[i * nc + c] = v0 + (v1 - v0) * f;
             }
         }
-        let n = ns - 1;
         for i in 0..m {
-            for (pc, iv) in lat.panel_interval.iter().enumerate() {
-                let Some(k) = *iv else { continue };
-                let u = i * n + k;
+            for pc in 0..lat.n_panel_columns() {
+                let Some(u) = lat.unknown(i, pc) else { continue };
                 let p00 = self.surface[i * nc + pc];
                 let p01 = self.surface[i * nc + pc + 1];
                 let p10 = self.surface[(i + 1) * nc + pc];

@@ -69,11 +69,10 @@ pub fn solve_steady(
     let gamma = rhs;
     // Column-expanded circulations: bound rows, then the wake row (= TE circulation).
     let mut g_all = vec![0.0; (m + 1) * nc];
-    let n = lat.n_stations - 1;
     for i in 0..m {
-        for (pc, iv) in lat.panel_interval.iter().enumerate() {
-            if let Some(k) = iv {
-                g_all[i * nc + pc] = gamma[i * n + k];
+        for pc in 0..nc {
+            if let Some(u) = lat.unknown(i, pc) {
+                g_all[i * nc + pc] = gamma[u];
             }
         }
     }

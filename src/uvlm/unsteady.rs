@@ -86,11 +86,10 @@ impl UvlmState {
                 s.grid.set(m + k, c, &(te + v * (k as f64 * inputs.dt)));
             }
         }
-        let n = lat.n_stations - 1;
         for i in 0..m {
-            for (pc, iv) in lat.panel_interval.iter().enumerate() {
-                if let Some(k) = iv {
-                    s.gamma[i * nc + pc] = sol.gamma[i * n + k];
+            for pc in 0..nc {
+                if let Some(u) = lat.unknown(i, pc) {
+                    s.gamma[i * nc + pc] = sol.gamma[u];
                 }
             }
         }
@@ -182,7 +181,6 @@ pub fn step(
     let m = lat.m;
     let nc = lat.n_panel_columns();
     let nvc = nc + 1;
-    let n = lat.n_stations - 1;
     let dt = inputs.dt;
     let t_old = state.time;
     let t_new = t_old + dt;
@@ -278,9 +276,9 @@ pub fn step(
     state.gamma_bound_prev.copy_from_slice(&state.gamma_bound);
     state.gamma_bound.copy_from_slice(&ws.rhs);
     for i in 0..m {
-        for (pc, iv) in lat.panel_interval.iter().enumerate() {
-            state.gamma[i * nc + pc] = match iv {
-                Some(k) => ws.rhs[i * n + k],
+        for pc in 0..nc {
+            state.gamma[i * nc + pc] = match lat.unknown(i, pc) {
+                Some(u) => ws.rhs[u],
                 None => 0.0,
             };
         }
