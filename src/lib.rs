@@ -14,6 +14,7 @@ pub mod beam;
 pub mod bench;
 pub mod cli;
 pub mod math;
+pub mod uvlm;
 pub mod wing;
 
 /// Library-level error for the glue code (benchmarks, CLI dispatch).
@@ -22,4 +23,7 @@ pub enum Error {
     /// A beam model or solver error.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// A UVLM model or solver error.
+    #[error(transparent)]
+    Uvlm(#[from] uvlm::UvlmError),
 }
