@@ -1,8 +1,16 @@
 //! Command-line interface: clap definitions and the thin dispatch into the library.
+//!
+//! Exit codes: 0 success; 1 some task of the run (or of the shard, recorded earlier) did not
+//! end `ok`; 2 invalid study file, bad arguments or an I/O error.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::{Parser, Subcommand};
+
+use crate::study::plan::{self, Shard};
+use crate::study::runner::{self, Display, RunOptions};
 
 /// flexwing: nonlinear aeroelastic simulation and optimal manoeuvres of very flexible wings.
 #[derive(Debug, Parser)]
@@ -12,9 +20,79 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// Which part of the plan this process handles.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ShardArgs {
+    /// Run only shard I of N (0-based, e.g. `--shard 2/8`). Default: from SLURM_ARRAY_TASK_ID /
+    /// SLURM_ARRAY_TASK_COUNT or JOB_COMPLETION_INDEX with --shard-count, else the whole plan.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Number of shards when the index comes from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "N")]
+    pub shard_count: Option<usize>,
+}
+
+impl ShardArgs {
+    fn resolve(&self) -> anyhow::Result<Shard> {
+        Shard::from_env(self.shard.as_deref(), self.shard_count, &|k| {
+            std::env::var(k).ok()
+        })
+        .map_err(|e| anyhow::anyhow!("shard: {e}"))
+    }
+}
+
 /// The sub-commands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Check study files: syntax, types, ranges, sweeps. Prints the task count of each.
+    Validate {
+        /// Study files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print the tasks of a study (id, shard, swept values).
+    Plan {
+        /// Study file.
+        file: PathBuf,
+        /// Print JSON (one object per task, with the resolved configuration).
+        #[arg(long)]
+        json: bool,
+        /// Say for each task whether it is done, pending or stale in the lake, and why.
+        #[arg(long)]
+        explain: bool,
+        /// Lake root (for --explain).
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        #[command(flatten)]
+        shard: ShardArgs,
+    },
+    /// Run the tasks of a study into the lake; finished tasks are skipped.
+    Run {
+        /// Study file.
+        file: PathBuf,
+        /// Lake root.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Tasks run at once. Default: the number of cores.
+        #[arg(long, short)]
+        jobs: Option<usize>,
+        /// Re-run tasks that are already finished.
+        #[arg(long)]
+        force: bool,
+        /// Re-run finished tasks whose status is not `ok`.
+        #[arg(long)]
+        retry_failed: bool,
+        /// No progress output.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Testing aid: sleep this many milliseconds before each task.
+        #[arg(long, hide = true, default_value_t = 0)]
+        delay_ms: u64,
+        #[command(flatten)]
+        shard: ShardArgs,
+    },
+    /// Print the JSON Schema of study files (checked in as schemas/study.schema.json).
+    Schema,
     /// Measure kernel and end-to-end speed (see BENCHMARKS.md).
     Bench {
         /// What to measure.
@@ -28,6 +106,131 @@ pub enum Command {
 /// Run one parsed command; returns the process exit code.
 pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
+        Command::Validate { files } => {
+            let mut bad = false;
+            for file in files {
+                match crate::study::load(&file) {
+                    Ok(study) => println!(
+                        "{}: ok, {} tasks ({})",
+                        file.display(),
+                        study.tasks.len(),
+                        study.spec.kind.as_str()
+                    ),
+                    Err(e) => {
+                        eprintln!("{e}");
+                        bad = true;
+                    }
+                }
+            }
+            Ok(if bad {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            })
+        }
+        Command::Plan {
+            file,
+            json,
+            explain,
+            out,
+            shard,
+        } => {
+            let study = crate::study::load(&file)?;
+            let shard = shard.resolve()?;
+            let shards = plan::shard_of(&study.tasks, shard.count);
+            let keep = |i: usize| shards[i] == shard.index;
+            if explain {
+                let rows = plan::explain(&study, &out, shard.count)?;
+                let rows: Vec<_> = rows
+                    .into_iter()
+                    .enumerate()
+                    .filter(|(i, _)| keep(*i))
+                    .map(|(_, r)| r)
+                    .collect();
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&rows)?);
+                } else {
+                    let count = |s: plan::TaskState| rows.iter().filter(|r| r.state == s).count();
+                    println!(
+                        "study {}: {} tasks: {} done, {} pending, {} stale (lake {})",
+                        study.spec.study,
+                        rows.len(),
+                        count(plan::TaskState::Done),
+                        count(plan::TaskState::Pending),
+                        count(plan::TaskState::Stale),
+                        out.display()
+                    );
+                    for r in &rows {
+                        let state = serde_json::to_value(&r.state)?;
+                        let state = state.as_str().unwrap_or("?");
+                        let label = study.tasks[r.index].label();
+                        println!(
+                            "{:>5}  {}  {:<7}  {}  -- {}",
+                            r.index, r.task_id, state, label, r.reason
+                        );
+                    }
+                }
+            } else if json {
+                let rows: Vec<_> = study
+                    .tasks
+                    .iter()
+                    .filter(|t| keep(t.index))
+                    .map(|t| {
+                        serde_json::json!({
+                            "index": t.index, "task_id": t.id, "shard": shards[t.index],
+                            "kind": t.config.kind.as_str(), "sweep": t.sweep, "config": t.config,
+                        })
+                    })
+                    .collect();
+                println!("{}", serde_json::to_string_pretty(&rows)?);
+            } else {
+                print!("{}", plan::table(&study, shard.count));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Run {
+            file,
+            out,
+            jobs,
+            force,
+            retry_failed,
+            quiet,
+            delay_ms,
+            shard,
+        } => {
+            let study = crate::study::load(&file)?;
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            anyhow::ensure!(jobs >= 1, "--jobs must be at least 1");
+            let opts = RunOptions {
+                out,
+                jobs,
+                force,
+                retry_failed,
+                shard: shard.resolve()?,
+                display: if quiet { Display::Quiet } else { Display::Auto },
+                delay: Duration::from_millis(delay_ms),
+            };
+            let summary = runner::run(&study, &opts)?;
+            if !quiet {
+                eprintln!(
+                    "{} ran, {} skipped (finished), {} not ok; lake: {}",
+                    summary.ran(),
+                    summary.skipped(),
+                    summary.failed(),
+                    opts.out.display()
+                );
+            }
+            Ok(if summary.failed() > 0 {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            })
+        }
+        Command::Schema => {
+            print!("{}", crate::study::json_schema());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Bench { target, json } => {
             let report = crate::bench::run(target)?;
             if json {

@@ -9,10 +9,12 @@
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
 
-pub mod bench;
 pub mod beam;
+pub mod bench;
 pub mod cli;
+pub mod lake;
 pub mod math;
+pub mod study;
 
 /// Library-level error for the glue code (benchmarks, CLI dispatch).
 #[derive(Debug, thiserror::Error)]
@@ -20,4 +22,10 @@ pub enum Error {
     /// A beam model or solver error.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// A study file could not be read, validated or planned.
+    #[error(transparent)]
+    Study(#[from] study::StudyError),
+    /// Writing or reading the data lake failed.
+    #[error(transparent)]
+    Lake(#[from] lake::LakeError),
 }

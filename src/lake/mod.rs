@@ -1,0 +1,69 @@
+//! The data lake: fixed Arrow schemas, one Parquet part per task and table, written
+//! atomically; read back with polars (lazy, hive-partitioned).
+//!
+//! Layout: `<out>/<table>/study=<study>/part-<task_id>.parquet`. A part is written to a
+//! hidden temporary name in the same directory (`.part-<task_id>.parquet.<pid>.tmp`, matched
+//! by neither `*.parquet` nor `**/*.parquet`) and renamed when complete. The runs part of a
+//! task is written last: its presence means the task is finished.
+
+pub mod buffer;
+pub mod index;
+pub mod read;
+pub mod recorder;
+pub mod schema;
+pub mod writer;
+
+use std::path::{Path, PathBuf};
+
+pub use buffer::{Cell, TableBuffer};
+pub use recorder::TaskRecorder;
+pub use schema::Table;
+
+/// Errors of writing or reading the lake.
+#[derive(Debug, thiserror::Error)]
+pub enum LakeError {
+    /// A file system operation failed.
+    #[error("{op} {}: {source}", path.display())]
+    Io {
+        /// What was being done.
+        op: &'static str,
+        /// The file or directory.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Encoding or decoding Parquet failed.
+    #[error("parquet {}: {message}", path.display())]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// The error.
+        message: String,
+    },
+    /// A row did not match its table's schema (a programming error, reported not panicked).
+    #[error("table {table}: {message}")]
+    Schema {
+        /// The table.
+        table: &'static str,
+        /// What did not match.
+        message: String,
+    },
+    /// A polars query failed.
+    #[error("polars: {0}")]
+    Polars(String),
+}
+
+/// Directory of one table's partition: `<out>/<table>/study=<study>`.
+pub fn partition_dir(out: &Path, table: Table, study: &str) -> PathBuf {
+    out.join(table.name()).join(format!("study={study}"))
+}
+
+/// Path of one task's part: `<out>/<table>/study=<study>/part-<task_id>.parquet`.
+pub fn part_path(out: &Path, table: Table, study: &str, task_id: &str) -> PathBuf {
+    partition_dir(out, table, study).join(format!("part-{task_id}.parquet"))
+}
+
+/// Whether the task is finished (its runs part exists).
+pub fn is_finished(out: &Path, study: &str, task_id: &str) -> bool {
+    part_path(out, Table::Runs, study, task_id).is_file()
+}

@@ -1,0 +1,34 @@
+//! One adapter per analysis kind: resolved task → model → solver → sink.
+//!
+//! Adapters are the only place where the study layer calls the numerics. A solver error,
+//! non-convergence or divergence becomes a [`TaskOutcome`], never a panic or an early exit.
+
+pub mod modal;
+pub mod structural_static;
+
+use super::sink::{Progress, TaskOutcome, TaskSink};
+use super::spec::AnalysisKind;
+use super::task::ResolvedTask;
+
+/// Reason recorded for kinds whose solver does not exist yet.
+pub const NOT_IMPLEMENTED: &str = "analysis kind not yet implemented";
+
+/// Run one task, reporting rows to `sink` and steps to `progress`.
+///
+/// Threads: the runner runs tasks in parallel (one level of rayon parallelism), so an adapter
+/// must run its solver single-threaded (e.g. `faer::Par::Seq`).
+pub fn execute(
+    task: &ResolvedTask,
+    sink: &mut dyn TaskSink,
+    progress: &dyn Progress,
+) -> TaskOutcome {
+    match task.config.kind {
+        AnalysisKind::Modal => modal::run(&task.config, sink, progress),
+        AnalysisKind::StructuralStatic => structural_static::run(&task.config, sink, progress),
+        AnalysisKind::StaticAeroelastic
+        | AnalysisKind::Trim
+        | AnalysisKind::Flutter
+        | AnalysisKind::Manoeuvre
+        | AnalysisKind::OptimalControl => TaskOutcome::Failed(NOT_IMPLEMENTED.to_owned()),
+    }
+}

@@ -1,0 +1,28 @@
+//! Declarative studies: YAML file → [`spec::StudySpec`] (serde, exact) → validated
+//! [`task::ResolvedTask`]s (defaults filled, content-hash ids) → plan (shards, lake state) →
+//! runner (parallel, resumable) → analysis adapters ([`kinds`]) → sink → lake.
+
+pub mod error;
+pub mod kinds;
+pub mod locate;
+pub mod plan;
+pub mod resolve;
+pub mod runner;
+pub mod sink;
+pub mod spec;
+pub mod task;
+pub mod validate;
+
+pub use error::{Diagnostic, StudyError};
+pub use resolve::{Study, from_text, load};
+pub use sink::{Progress, TaskOutcome, TaskSink};
+pub use spec::StudySpec;
+pub use task::{ResolvedTask, SOLVER_VERSION, TaskConfig};
+
+/// The JSON Schema of the study file, pretty-printed (the content of `schemas/study.schema.json`).
+pub fn json_schema() -> String {
+    let schema = schemars::schema_for!(StudySpec);
+    let mut s = serde_json::to_string_pretty(&schema).unwrap_or_default();
+    s.push('\n');
+    s
+}

@@ -1,0 +1,286 @@
+//! The runner: the tasks of a shard in parallel, each recorded in the lake when it ends.
+//!
+//! Parallelism: one level. Tasks run on a rayon pool of `jobs` threads; an analysis adapter
+//! runs its solver single-threaded, so a study keeps `jobs` cores busy as long as it has at
+//! least `jobs` pending tasks (studies are grids; a single large task is the exception, and
+//! then `--jobs 1` leaves the cores to nobody: a trade-off accepted for simplicity and for
+//! reproducible per-task timings).
+//!
+//! Resume: a task is finished when its runs part exists; it is written after every other part
+//! of the task, each part atomically (temporary name, then rename). A run killed at any moment
+//! therefore leaves finished tasks complete, and an unfinished task's parts are overwritten
+//! (same names) when it runs again, so no row is duplicated.
+
+use std::collections::HashMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::plan::{Shard, select};
+use super::resolve::Study;
+use super::sink::{Progress, TaskOutcome, TaskSink};
+use super::task::ResolvedTask;
+use crate::lake::{self, TaskRecorder};
+
+/// How progress is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Display {
+    /// Bars when stderr is a terminal, else plain lines.
+    Auto,
+    /// One plain line per finished task on stderr.
+    Plain,
+    /// Nothing.
+    Quiet,
+}
+
+/// Options of a run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Lake root. Default (CLI): `results`.
+    pub out: PathBuf,
+    /// Tasks run at once (≥ 1). Default (CLI): the number of cores.
+    pub jobs: usize,
+    /// Re-run finished tasks.
+    pub force: bool,
+    /// Re-run finished tasks whose status is not `ok`.
+    pub retry_failed: bool,
+    /// This process's shard.
+    pub shard: Shard,
+    /// Progress display.
+    pub display: Display,
+    /// Testing aid: sleep this long before each task (lets tests kill a run mid-way).
+    pub delay: Duration,
+}
+
+/// What happened to one task of the shard.
+#[derive(Debug, Clone, Serialize)]
+pub struct TaskReport {
+    /// Task id.
+    pub task_id: String,
+    /// Plan position.
+    pub index: usize,
+    /// Status (`ok`, `failed`, ...); for skipped tasks the recorded one.
+    pub status: String,
+    /// Reason of a non-ok status.
+    pub reason: Option<String>,
+    /// Skipped because already finished.
+    pub skipped: bool,
+    /// Wall time of this run, s (0 when skipped).
+    pub wall_s: f64,
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    /// One report per task of the shard, in plan order.
+    pub tasks: Vec<TaskReport>,
+}
+
+impl RunSummary {
+    /// Tasks run now.
+    pub fn ran(&self) -> usize {
+        self.tasks.iter().filter(|t| !t.skipped).count()
+    }
+    /// Tasks skipped as finished.
+    pub fn skipped(&self) -> usize {
+        self.tasks.iter().filter(|t| t.skipped).count()
+    }
+    /// Tasks of the shard whose status is not `ok` (run now or recorded before).
+    pub fn failed(&self) -> usize {
+        self.tasks.iter().filter(|t| t.status != "ok").count()
+    }
+}
+
+/// The function that runs one task (the analysis dispatch, or a test double).
+pub type Executor = dyn Fn(&ResolvedTask, &mut dyn TaskSink, &dyn Progress) -> TaskOutcome + Sync;
+
+/// Run the tasks of `opts.shard` with the analysis adapters.
+pub fn run(study: &Study, opts: &RunOptions) -> Result<RunSummary, lake::LakeError> {
+    run_with(study, opts, &super::kinds::execute)
+}
+
+/// Run the tasks of `opts.shard` with `execute`.
+pub fn run_with(
+    study: &Study,
+    opts: &RunOptions,
+    execute: &Executor,
+) -> Result<RunSummary, lake::LakeError> {
+    let tasks = select(study, opts.shard);
+    let recorded: HashMap<String, lake::index::RunRecord> =
+        lake::index::runs(&opts.out, &study.spec.study)?
+            .into_iter()
+            .map(|r| (r.task_id.clone(), r))
+            .collect();
+    let mut reports: Vec<Option<TaskReport>> = vec![None; tasks.len()];
+    let mut pending = Vec::new();
+    for (slot, task) in tasks.iter().enumerate() {
+        match recorded.get(&task.id) {
+            Some(r) if !opts.force && !(opts.retry_failed && r.status != "ok") => {
+                reports[slot] = Some(TaskReport {
+                    task_id: task.id.clone(),
+                    index: task.index,
+                    status: r.status.clone(),
+                    reason: r.error.clone(),
+                    skipped: true,
+                    wall_s: 0.0,
+                });
+            }
+            _ => pending.push(slot),
+        }
+    }
+    let display = match opts.display {
+        Display::Auto if std::io::stderr().is_terminal() => Display::Auto,
+        Display::Auto => Display::Plain,
+        d => d,
+    };
+    let skipped = tasks.len() - pending.len();
+    if display != Display::Quiet {
+        eprintln!(
+            "study {}: {} tasks in shard {}/{}, {skipped} already finished, {} to run on {} jobs",
+            study.spec.study,
+            tasks.len(),
+            opts.shard.index,
+            opts.shard.count,
+            pending.len(),
+            opts.jobs
+        );
+    }
+    let bars = (display == Display::Auto).then(|| {
+        let multi = MultiProgress::new();
+        let overall = multi.add(ProgressBar::new(pending.len() as u64));
+        overall.set_style(
+            ProgressStyle::with_template(
+                "{prefix} [{bar:30}] {pos}/{len} tasks, {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        overall.set_prefix(study.spec.study.clone());
+        (multi, overall)
+    });
+    let done = Mutex::new(0usize);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build()
+        .map_err(|e| lake::LakeError::Polars(format!("thread pool: {e}")))?;
+    let results: Vec<(usize, TaskReport)> = pool.install(|| {
+        pending
+            .par_iter()
+            .with_max_len(1)
+            .map(|&slot| {
+                let task = tasks[slot];
+                let bar = bars.as_ref().map(|(multi, _)| {
+                    let b = multi.add(ProgressBar::new(0));
+                    b.set_style(
+                        ProgressStyle::with_template("  {prefix} [{bar:20}] {pos}/{len} {msg}")
+                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                    );
+                    b.set_prefix(format!("{} {}", &task.id, task.config.kind.as_str()));
+                    b.set_message(task.label());
+                    b
+                });
+                let report = run_one(study, opts, task, execute, bar.as_ref());
+                if let Some(b) = bar {
+                    b.finish_and_clear();
+                }
+                if let Some((_, overall)) = &bars {
+                    overall.inc(1);
+                }
+                if display == Display::Plain {
+                    let mut n = done.lock().unwrap_or_else(|p| p.into_inner());
+                    *n += 1;
+                    eprintln!(
+                        "[{}/{}] {} {} {} in {:.2} s  {}{}",
+                        *n,
+                        pending.len(),
+                        task.id,
+                        task.config.kind.as_str(),
+                        report.status,
+                        report.wall_s,
+                        task.label(),
+                        report
+                            .reason
+                            .as_deref()
+                            .map(|r| format!("  ({r})"))
+                            .unwrap_or_default()
+                    );
+                }
+                (slot, report)
+            })
+            .collect()
+    });
+    if let Some((_, overall)) = bars {
+        overall.finish();
+    }
+    for (slot, r) in results {
+        reports[slot] = Some(r);
+    }
+    Ok(RunSummary {
+        tasks: reports.into_iter().flatten().collect(),
+    })
+}
+
+/// Progress of one task on its indicatif bar.
+struct BarProgress<'a>(Option<&'a ProgressBar>);
+
+impl Progress for BarProgress<'_> {
+    fn set_total(&self, total: u64) {
+        if let Some(b) = self.0 {
+            b.set_length(total);
+        }
+    }
+    fn advance(&self, n: u64) {
+        if let Some(b) = self.0 {
+            b.inc(n);
+        }
+    }
+}
+
+fn run_one(
+    study: &Study,
+    opts: &RunOptions,
+    task: &ResolvedTask,
+    execute: &Executor,
+    bar: Option<&ProgressBar>,
+) -> TaskReport {
+    if !opts.delay.is_zero() {
+        std::thread::sleep(opts.delay);
+    }
+    lake::writer::remove_leftovers(&opts.out, &study.spec.study, &task.id);
+    let start = Instant::now();
+    let mut recorder = TaskRecorder::new(task);
+    let progress = BarProgress(bar);
+    let outcome = match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        execute(task, &mut recorder, &progress)
+    })) {
+        Ok(o) => o,
+        Err(p) => {
+            let msg = p
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_owned());
+            TaskOutcome::Failed(format!("panic: {msg}"))
+        }
+    };
+    let wall_s = start.elapsed().as_secs_f64();
+    let (status, reason) = match recorder.finish(&opts.out, task, &outcome, wall_s, &study.text) {
+        Ok(_) => (
+            outcome.status().to_owned(),
+            outcome.reason().map(str::to_owned),
+        ),
+        Err(e) => ("failed".to_owned(), Some(format!("not recorded: {e}"))),
+    };
+    TaskReport {
+        task_id: task.id.clone(),
+        index: task.index,
+        status,
+        reason,
+        skipped: false,
+        wall_s,
+    }
+}

@@ -1,0 +1,167 @@
+//! What a task reports: the sink (rows of the lake tables), progress, and the outcome.
+//!
+//! The analysis adapters in [`super::kinds`] translate solver results and observer callbacks
+//! into these calls; the runner connects the sink to the lake writer. Nothing here does I/O.
+
+/// One eigenvalue: λ = real ± i·imag (rad/s); `freq_hz` = |λ| / 2π.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeRow {
+    /// Flight speed of the eigenvalue (flutter), m/s; `None` for structural modes.
+    pub speed_mps: Option<f64>,
+    /// Mode number, 0-based, ascending frequency.
+    pub mode: usize,
+    /// Natural frequency, Hz.
+    pub freq_hz: f64,
+    /// Damping ratio ζ, dimensionless.
+    pub damping_ratio: f64,
+    /// Real part of the eigenvalue, 1/s.
+    pub real: f64,
+    /// Imaginary part of the eigenvalue, rad/s.
+    pub imag: f64,
+}
+
+impl ModeRow {
+    /// A mode from frequency and damping ratio: λ = −ζω ± iω√(1−ζ²), ω = 2π f.
+    pub fn from_frequency(
+        speed_mps: Option<f64>,
+        mode: usize,
+        freq_hz: f64,
+        damping_ratio: f64,
+    ) -> Self {
+        let omega = 2.0 * std::f64::consts::PI * freq_hz;
+        let z = damping_ratio;
+        Self {
+            speed_mps,
+            mode,
+            freq_hz,
+            damping_ratio: z,
+            real: -z * omega,
+            imag: omega * (1.0 - z * z).max(0.0).sqrt(),
+        }
+    }
+}
+
+/// One time step of a time-marching analysis (G frame, see DESIGN.md).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TimeseriesRow {
+    /// Step number.
+    pub step: usize,
+    /// Time, s.
+    pub t_s: f64,
+    /// Roll angle, deg (positive raises the starboard wing).
+    pub roll_deg: f64,
+    /// Total aerodynamic force in G, N: lateral (spanwise), chordwise, vertical.
+    pub force_n: [f64; 3],
+    /// Left and right aileron deflections, deg.
+    pub aileron_deg: [f64; 2],
+    /// Right (starboard) tip position in G, m.
+    pub tip_right_m: [f64; 3],
+    /// Left (port) tip position in G, m.
+    pub tip_left_m: [f64; 3],
+    /// Spanwise velocity of the hinge (side-slip), m/s.
+    pub sideslip_velocity_mps: f64,
+    /// Fluid-structure iterations of this step.
+    pub fsi_iterations: usize,
+}
+
+/// Distributed aerodynamic load at one spanwise station (A frame), N/m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpanLoadRow {
+    /// Station number.
+    pub station: usize,
+    /// Spanwise coordinate, m.
+    pub y_span_m: f64,
+    /// Load per unit span [fx, fy, fz] in A, N/m.
+    pub force_n_per_m: [f64; 3],
+}
+
+/// One optimiser iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IterateRow {
+    /// Iteration number.
+    pub iteration: usize,
+    /// Cost functional value.
+    pub cost: f64,
+    /// Largest constraint violation.
+    pub max_violation: f64,
+    /// Design vector (B-spline coefficients, deg).
+    pub x: Vec<f64>,
+    /// Norm of the cost gradient.
+    pub grad_norm: f64,
+    /// Line-search step length.
+    pub step_length: f64,
+    /// Simulations run so far.
+    pub n_simulations: usize,
+    /// Wall time so far, s.
+    pub wall_s: f64,
+}
+
+/// Receives a task's results, row by row. Implemented by the lake recorder.
+pub trait TaskSink {
+    /// A scalar result, e.g. ("tip_z_m", 2.1, "m").
+    fn metric(&mut self, name: &str, value: f64, unit: &str);
+    /// An eigenvalue.
+    fn mode(&mut self, row: ModeRow);
+    /// Beam node positions (G, m) and rotations (CRV, rad) at one step; equal lengths.
+    fn beam_snapshot(&mut self, step: usize, t_s: f64, positions_m: &[[f64; 3]], crv: &[[f64; 3]]);
+    /// One time step.
+    fn timeseries(&mut self, row: TimeseriesRow);
+    /// Span load distribution at one step.
+    fn span_loads(&mut self, step: usize, t_s: f64, stations: &[SpanLoadRow]);
+    /// One optimiser iteration.
+    fn iterate(&mut self, row: IterateRow);
+}
+
+/// Progress of the running task (time steps, iterations); must be cheap.
+pub trait Progress: Sync {
+    /// Total units of work (steps) of the task, when known.
+    fn set_total(&self, total: u64);
+    /// `n` more units done.
+    fn advance(&self, n: u64);
+}
+
+/// A progress that shows nothing.
+pub struct NoProgress;
+
+impl Progress for NoProgress {
+    fn set_total(&self, _: u64) {}
+    fn advance(&self, _: u64) {}
+}
+
+/// How a task ended; recorded in the runs table (`status`, `error`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum TaskOutcome {
+    /// Finished and converged.
+    Ok,
+    /// An iteration stopped at its limit (reason given).
+    MaxIterations(String),
+    /// The solution diverged (reason given).
+    Diverged(String),
+    /// The task could not run or the solver failed (reason given).
+    Failed(String),
+}
+
+impl TaskOutcome {
+    /// The `status` column value.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::MaxIterations(_) => "max_iterations",
+            Self::Diverged(_) => "diverged",
+            Self::Failed(_) => "failed",
+        }
+    }
+
+    /// The `error` column value.
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Self::Ok => None,
+            Self::MaxIterations(r) | Self::Diverged(r) | Self::Failed(r) => Some(r),
+        }
+    }
+
+    /// Whether the task counts as successful (exit code 0).
+    pub fn is_ok(&self) -> bool {
+        matches!(self, Self::Ok)
+    }
+}

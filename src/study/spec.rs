@@ -1,0 +1,603 @@
+//! The study file, exactly as written: one struct per section, serde defaults, a doc comment
+//! per field (meaning, unit, default). The JSON Schema (`schemas/study.schema.json`) is
+//! generated from these structs; semantic checks live in [`super::validate`].
+
+use indexmap::IndexMap;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A study: one analysis kind over a grid of parameters (see `studies/quickstart.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Study name; becomes the hive partition `study=<name>` of every table. A letter first,
+    /// then letters, digits, `_` or `-`. Required.
+    pub study: String,
+    /// Free text shown by `flexwing plan`; not part of a task's identity. Default: empty.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The analysis every task of the study runs. Required.
+    pub kind: AnalysisKind,
+    /// The wing: a preset or a custom beam. Required.
+    pub wing: WingSpec,
+    /// Flight condition (aerodynamic kinds). Default: all defaults of [`FlightSpec`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight: Option<FlightSpec>,
+    /// Vortex-lattice discretisation (aerodynamic kinds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<AeroSpec>,
+    /// Time marching (manoeuvre, optimal_control).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<SimulationSpec>,
+    /// Prescribed aileron input (manoeuvre; initial guess for optimal_control).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control: Option<ControlSpec>,
+    /// Tip loads (structural_static).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loads: Option<LoadsSpec>,
+    /// Eigenvalue analysis settings (modal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modal: Option<ModalSpec>,
+    /// Speed sweep of the stability analysis (flutter).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flutter: Option<FlutterSpec>,
+    /// Optimal control problem (optimal_control).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimal: Option<OptimalSpec>,
+    /// Structural Newton iteration (every kind that solves a nonlinear static problem).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub newton: Option<NewtonSpec>,
+    /// Parameter grid. Default: no sweep (a single task).
+    #[serde(default, skip_serializing_if = "SweepSpec::is_empty")]
+    pub sweep: SweepSpec,
+}
+
+/// The analysis a task runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum AnalysisKind {
+    /// Natural frequencies of the beam (no aerodynamics).
+    Modal,
+    /// Nonlinear static deflection of the beam under tip loads.
+    StructuralStatic,
+    /// Static aeroelastic equilibrium at a given pitch.
+    StaticAeroelastic,
+    /// Pitch attitude giving the requested lift.
+    Trim,
+    /// Aeroelastic eigenvalues over a speed range.
+    Flutter,
+    /// Time response to a prescribed aileron input.
+    Manoeuvre,
+    /// Aileron time history optimised by single shooting.
+    OptimalControl,
+}
+
+impl AnalysisKind {
+    /// The name used in the study file and in the `kind` column.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Modal => "modal",
+            Self::StructuralStatic => "structural_static",
+            Self::StaticAeroelastic => "static_aeroelastic",
+            Self::Trim => "trim",
+            Self::Flutter => "flutter",
+            Self::Manoeuvre => "manoeuvre",
+            Self::OptimalControl => "optimal_control",
+        }
+    }
+}
+
+/// Wing presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum WingPreset {
+    /// The paper's Table 1 wing (Patil HALE wing, 32 m span, 1 m chord).
+    #[default]
+    Hale,
+    /// Properties given in the `wing` section (`semi_span_m`, `chord_m`, ...).
+    Custom,
+}
+
+/// Boundary condition of the beam.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportSpec {
+    /// Full span, hinged at mid-span (roll about the chordwise body axis only).
+    #[default]
+    Hinge,
+    /// One semi-span clamped at its root.
+    Cantilever,
+}
+
+/// The wing: preset or custom properties, support, discretisation and aileron.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WingSpec {
+    /// `hale` (paper Table 1) or `custom`. Default: `hale`.
+    #[serde(default)]
+    pub preset: WingPreset,
+    /// `hinge` (mid-span, roll only) or `cantilever` (semi-span clamped at its root). Default: `hinge`.
+    #[serde(default)]
+    pub support: SupportSpec,
+    /// σ, dimensionless: GJ = σ·1e4 N m², EI flap = 2σ·1e4 N m² (hale); for a custom wing a factor
+    /// on `gj_nm2` and `ei_flap_nm2`. Must be > 0. Default: 1.0.
+    #[serde(default = "one")]
+    pub stiffness_factor: f64,
+    /// Extra factor on GJ, dimensionless. Must be > 0. Default: 1.0.
+    #[serde(default = "one")]
+    pub torsion_factor: f64,
+    /// Quadratic beam elements on the modelled span (full span for `hinge`, semi-span for
+    /// `cantilever`). At least 1. Default: 32.
+    #[serde(default = "default_elements")]
+    pub elements: usize,
+    /// Aileron extent. Default: outer 25 % of each semi-span, last 25 % of the chord.
+    #[serde(default)]
+    pub aileron: AileronSpec,
+    /// Custom wing: semi-span, m (> 0). Only with `preset: custom`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub semi_span_m: Option<f64>,
+    /// Custom wing: chord, m (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chord_m: Option<f64>,
+    /// Custom wing: elastic axis, chord fraction from the leading edge (0..1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic_axis: Option<f64>,
+    /// Custom wing: centre of mass, chord fraction from the leading edge (0..1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_axis: Option<f64>,
+    /// Custom wing: mass per unit length, kg/m (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass_per_length_kg_m: Option<f64>,
+    /// Custom wing: torsional inertia per unit length, kg m (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia_per_length_kg_m: Option<f64>,
+    /// Custom wing: axial stiffness EA, N (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ea_n: Option<f64>,
+    /// Custom wing: shear stiffness GA, N (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ga_n: Option<f64>,
+    /// Custom wing: torsional stiffness GJ, N m² (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gj_nm2: Option<f64>,
+    /// Custom wing: flapwise bending stiffness EI, N m² (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ei_flap_nm2: Option<f64>,
+    /// Custom wing: chordwise bending stiffness EI, N m² (> 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ei_chord_nm2: Option<f64>,
+}
+
+/// Aileron extent as fractions of the semi-span (from the root) and of the chord (from the
+/// trailing edge).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AileronSpec {
+    /// Inboard end, fraction of the semi-span (0..1, < `span_end`). Default: 0.75.
+    #[serde(default = "default_span_start")]
+    pub span_start: f64,
+    /// Outboard end, fraction of the semi-span (0..1). Default: 1.0.
+    #[serde(default = "one")]
+    pub span_end: f64,
+    /// Aileron chord, fraction of the chord (0..1]. Default: 0.25.
+    #[serde(default = "default_quarter")]
+    pub chord_fraction: f64,
+}
+
+impl Default for AileronSpec {
+    fn default() -> Self {
+        Self {
+            span_start: 0.75,
+            span_end: 1.0,
+            chord_fraction: 0.25,
+        }
+    }
+}
+
+/// Flight condition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FlightSpec {
+    /// Free-stream speed, m/s (> 0). Default: 25.0.
+    #[serde(default = "default_speed")]
+    pub speed_mps: f64,
+    /// Altitude for the ISA density, m (0..86000). Default: 20000.0.
+    #[serde(default = "default_altitude")]
+    pub altitude_m: f64,
+    /// Include gravity. Default: true.
+    #[serde(default = "yes")]
+    pub gravity: bool,
+    /// Let the hinge translate spanwise (side-slip). Default: false.
+    #[serde(default)]
+    pub sideslip: bool,
+    /// Trim the pitch attitude for this total lift, N (> 0). Exclusive with `pitch_deg`;
+    /// required by `trim`. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trim_lift_n: Option<f64>,
+    /// Fixed pitch attitude, deg (−30..30). Exclusive with `trim_lift_n`. Default: 0 when
+    /// neither is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_deg: Option<f64>,
+}
+
+impl Default for FlightSpec {
+    fn default() -> Self {
+        Self {
+            speed_mps: default_speed(),
+            altitude_m: default_altitude(),
+            gravity: true,
+            sideslip: false,
+            trim_lift_n: None,
+            pitch_deg: None,
+        }
+    }
+}
+
+/// Wake model of the vortex lattice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum WakeModel {
+    /// Wake vertices convected with the local velocity.
+    #[default]
+    Free,
+    /// Wake convected with the free stream.
+    Prescribed,
+}
+
+/// Vortex-lattice discretisation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSpec {
+    /// Chordwise panels M (≥ 1). Default: 4.
+    #[serde(default = "default_panels")]
+    pub chordwise_panels: usize,
+    /// Spanwise panels on the modelled span (≥ 1). Default: none = two per beam element.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spanwise_panels: Option<usize>,
+    /// Wake length, chords (> 0). Default: 25.0.
+    #[serde(default = "default_wake_chords")]
+    pub wake_chords: f64,
+    /// `free` or `prescribed`. Default: `free`.
+    #[serde(default)]
+    pub wake: WakeModel,
+}
+
+impl Default for AeroSpec {
+    fn default() -> Self {
+        Self {
+            chordwise_panels: 4,
+            spanwise_panels: None,
+            wake_chords: 25.0,
+            wake: WakeModel::Free,
+        }
+    }
+}
+
+/// Time marching.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time, s (> 0). Default: 7.0.
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// Time step, s (> 0, < `duration_s`). Default: none = chord / (chordwise_panels · speed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+    /// Steps between beam snapshots written to `beam_snapshots` (0 = none). Default: 10.
+    #[serde(default = "default_snapshot_every")]
+    pub snapshot_every_steps: usize,
+    /// Maximum fluid-structure iterations per step (≥ 1). Default: 50.
+    #[serde(default = "default_fsi_iterations")]
+    pub fsi_max_iterations: usize,
+    /// Fluid-structure convergence tolerance on the relative displacement change (> 0). Default: 1e-6.
+    #[serde(default = "default_fsi_tolerance")]
+    pub fsi_tolerance: f64,
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            duration_s: default_duration(),
+            dt_s: None,
+            snapshot_every_steps: default_snapshot_every(),
+            fsi_max_iterations: default_fsi_iterations(),
+            fsi_tolerance: default_fsi_tolerance(),
+        }
+    }
+}
+
+/// Prescribed aileron input.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ControlSpec {
+    /// Breakpoints (t_s, β_R in deg) of a piecewise-linear right aileron deflection;
+    /// β_L = −β_R (antisymmetric). Times strictly increasing, |β| ≤ 30°. Default: none.
+    #[serde(default)]
+    pub aileron_deg: Vec<[f64; 2]>,
+}
+
+/// Tip loads of a structural static analysis.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LoadsSpec {
+    /// Tip force [fx, fy, fz] in G, N. Default: [0, 0, 0].
+    #[serde(default)]
+    pub tip_force_n: [f64; 3],
+    /// Tip moment [mx, my, mz] in G, N m. Default: [0, 0, 0].
+    #[serde(default)]
+    pub tip_moment_nm: [f64; 3],
+    /// The tip loads follow the deformed tip (else they keep their direction in G). Default: false.
+    #[serde(default)]
+    pub follower: bool,
+    /// Include the wing's weight. Default: false.
+    #[serde(default)]
+    pub gravity: bool,
+}
+
+/// Reference state of the modal analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ModalAbout {
+    /// About the undeformed beam.
+    #[default]
+    Undeformed,
+    /// About the static equilibrium under gravity (`modal.gravity`).
+    Static,
+}
+
+/// Eigenvalue analysis settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModalSpec {
+    /// Number of lowest modes kept (≥ 1). Default: 10.
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+    /// `undeformed` or `static`. Default: `undeformed`.
+    #[serde(default)]
+    pub about: ModalAbout,
+    /// Include gravity in the static reference state (with `about: static`). Default: false.
+    #[serde(default)]
+    pub gravity: bool,
+}
+
+impl Default for ModalSpec {
+    fn default() -> Self {
+        Self {
+            modes: default_modes(),
+            about: ModalAbout::Undeformed,
+            gravity: false,
+        }
+    }
+}
+
+/// Speed sweep of the aeroelastic stability analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FlutterSpec {
+    /// Lowest speed, m/s (> 0). Default: 10.0.
+    #[serde(default = "default_flutter_start")]
+    pub speed_start_mps: f64,
+    /// Highest speed, m/s (> `speed_start_mps`). Default: 40.0.
+    #[serde(default = "default_flutter_end")]
+    pub speed_end_mps: f64,
+    /// Number of speeds, end points included (≥ 2). Default: 31.
+    #[serde(default = "default_flutter_steps")]
+    pub speed_steps: usize,
+    /// Eigenvalues kept per speed (≥ 1). Default: 10.
+    #[serde(default = "default_modes")]
+    pub modes: usize,
+}
+
+impl Default for FlutterSpec {
+    fn default() -> Self {
+        Self {
+            speed_start_mps: 10.0,
+            speed_end_mps: 40.0,
+            speed_steps: 31,
+            modes: 10,
+        }
+    }
+}
+
+/// Cost functional of the optimal control problem (paper eqs. 10 and 11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum OptimalObjective {
+    /// Reach the side force F_r by T_v and hold it (eq. 10, average relative error).
+    #[default]
+    SideForceTracking,
+    /// Maximise the side force over [0, T_v], then restore the attitude (eq. 11).
+    RollAndReturn,
+}
+
+/// Optimal control problem and optimiser settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct OptimalSpec {
+    /// Cost functional. Default: `side_force_tracking`.
+    #[serde(default)]
+    pub objective: OptimalObjective,
+    /// Target side force F_r as a fraction of the initial lift (> 0). Default: 0.41.
+    #[serde(default = "default_force_fraction")]
+    pub side_force_fraction: f64,
+    /// T_v, s (> 0). Default: 3.5.
+    #[serde(default = "default_rise_time")]
+    pub rise_time_s: f64,
+    /// T_s, s (> 0). Default: 5.0.
+    #[serde(default = "default_settle_time")]
+    pub settle_time_s: f64,
+    /// κ of eq. (11), dimensionless (> 0). Default: 10.0.
+    #[serde(default = "default_kappa")]
+    pub kappa: f64,
+    /// Bound on |β|, deg (> 0). Default: 10.5.
+    #[serde(default = "default_aileron_max")]
+    pub aileron_max_deg: f64,
+    /// Bound on |dβ/dt|, deg/s (> 0). Default: 15.0.
+    #[serde(default = "default_aileron_rate")]
+    pub aileron_rate_max_deg_s: f64,
+    /// B-spline control points N_τ (≥ degree + 1). Default: 14.
+    #[serde(default = "default_control_points")]
+    pub control_points: usize,
+    /// B-spline degree (1..5). Default: 3.
+    #[serde(default = "default_spline_degree")]
+    pub spline_degree: usize,
+    /// Stop at this relative change of the cost (> 0). Default: 1e-3.
+    #[serde(default = "default_rel_tol")]
+    pub relative_tolerance: f64,
+    /// Maximum optimiser iterations (≥ 1). Default: 100.
+    #[serde(default = "default_opt_iterations")]
+    pub max_iterations: usize,
+}
+
+impl Default for OptimalSpec {
+    fn default() -> Self {
+        Self {
+            objective: OptimalObjective::SideForceTracking,
+            side_force_fraction: default_force_fraction(),
+            rise_time_s: default_rise_time(),
+            settle_time_s: default_settle_time(),
+            kappa: default_kappa(),
+            aileron_max_deg: default_aileron_max(),
+            aileron_rate_max_deg_s: default_aileron_rate(),
+            control_points: default_control_points(),
+            spline_degree: default_spline_degree(),
+            relative_tolerance: default_rel_tol(),
+            max_iterations: default_opt_iterations(),
+        }
+    }
+}
+
+/// Structural Newton iteration (mirrors `beam::NewtonSettings`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct NewtonSpec {
+    /// Maximum Newton iterations per load step (≥ 1). Default: 50.
+    #[serde(default = "default_newton_iterations")]
+    pub max_iterations: usize,
+    /// Convergence tolerance on the relative residual norm (> 0). Default: 1e-9.
+    #[serde(default = "default_newton_tolerance")]
+    pub tolerance: f64,
+    /// Load increments (≥ 1). Default: 1.
+    #[serde(default = "default_load_steps")]
+    pub load_steps: usize,
+}
+
+impl Default for NewtonSpec {
+    fn default() -> Self {
+        Self {
+            max_iterations: 50,
+            tolerance: 1e-9,
+            load_steps: 1,
+        }
+    }
+}
+
+/// Parameter grid over dotted paths of the study file (e.g. `wing.stiffness_factor`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// Cartesian product: every combination of the listed values (first path outermost).
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub product: IndexMap<String, Vec<serde_json::Value>>,
+    /// Lists of equal length varied together; combined with the product.
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub zip: IndexMap<String, Vec<serde_json::Value>>,
+}
+
+impl SweepSpec {
+    /// No sweep at all.
+    pub fn is_empty(&self) -> bool {
+        self.product.is_empty() && self.zip.is_empty()
+    }
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+fn default_elements() -> usize {
+    32
+}
+fn default_span_start() -> f64 {
+    0.75
+}
+fn default_quarter() -> f64 {
+    0.25
+}
+fn default_speed() -> f64 {
+    25.0
+}
+fn default_altitude() -> f64 {
+    20000.0
+}
+fn default_panels() -> usize {
+    4
+}
+fn default_wake_chords() -> f64 {
+    25.0
+}
+fn default_duration() -> f64 {
+    7.0
+}
+fn default_snapshot_every() -> usize {
+    10
+}
+fn default_fsi_iterations() -> usize {
+    50
+}
+fn default_fsi_tolerance() -> f64 {
+    1e-6
+}
+fn default_modes() -> usize {
+    10
+}
+fn default_flutter_start() -> f64 {
+    10.0
+}
+fn default_flutter_end() -> f64 {
+    40.0
+}
+fn default_flutter_steps() -> usize {
+    31
+}
+fn default_force_fraction() -> f64 {
+    0.41
+}
+fn default_rise_time() -> f64 {
+    3.5
+}
+fn default_settle_time() -> f64 {
+    5.0
+}
+fn default_kappa() -> f64 {
+    10.0
+}
+fn default_aileron_max() -> f64 {
+    10.5
+}
+fn default_aileron_rate() -> f64 {
+    15.0
+}
+fn default_control_points() -> usize {
+    14
+}
+fn default_spline_degree() -> usize {
+    3
+}
+fn default_rel_tol() -> f64 {
+    1e-3
+}
+fn default_opt_iterations() -> usize {
+    100
+}
+fn default_newton_iterations() -> usize {
+    50
+}
+fn default_newton_tolerance() -> f64 {
+    1e-9
+}
+fn default_load_steps() -> usize {
+    1
+}

@@ -1,0 +1,360 @@
+//! Semantic validation of a parsed study, in one place: ranges, exclusive options, and which
+//! sections each analysis kind uses. Types and unknown fields are checked by serde before.
+
+use super::locate::FieldPath;
+use super::spec::*;
+
+/// A problem found after parsing: the path of the offending field and what was expected.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Issue {
+    /// Dotted path of the field.
+    pub path: FieldPath,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+/// Collects issues while walking the spec.
+#[derive(Debug, Default)]
+pub struct Issues(pub Vec<Issue>);
+
+impl Issues {
+    /// Record an issue at `path`.
+    pub fn push(&mut self, path: FieldPath, message: impl Into<String>) {
+        self.0.push(Issue {
+            path,
+            message: message.into(),
+        });
+    }
+
+    fn positive(&mut self, at: &FieldPath, field: &str, v: f64) {
+        if !(v.is_finite() && v > 0.0) {
+            self.push(
+                at.key(field),
+                format!("expected a positive number, found {v}"),
+            );
+        }
+    }
+
+    fn within(&mut self, at: &FieldPath, field: &str, v: f64, lo: f64, hi: f64) {
+        if !(v.is_finite() && v >= lo && v <= hi) {
+            self.push(
+                at.key(field),
+                format!("expected a number in [{lo}, {hi}], found {v}"),
+            );
+        }
+    }
+
+    fn finite(&mut self, at: &FieldPath, field: &str, v: &[f64]) {
+        if v.iter().any(|x| !x.is_finite()) {
+            self.push(at.key(field), "expected finite numbers");
+        }
+    }
+
+    fn at_least(&mut self, at: &FieldPath, field: &str, v: usize, min: usize) {
+        if v < min {
+            self.push(
+                at.key(field),
+                format!("expected an integer ≥ {min}, found {v}"),
+            );
+        }
+    }
+}
+
+/// How an analysis kind uses a section.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Usage {
+    /// The section must be given.
+    Required,
+    /// Filled with defaults when absent.
+    Optional,
+    /// Not used by the kind: giving it is an error.
+    Unused,
+}
+
+/// The sections of a study file other than `wing` (always required) and `sweep`.
+pub const SECTIONS: [&str; 9] = [
+    "flight",
+    "aero",
+    "simulation",
+    "control",
+    "loads",
+    "modal",
+    "flutter",
+    "optimal",
+    "newton",
+];
+
+/// How `kind` uses `section` (one of [`SECTIONS`]).
+pub fn usage(kind: AnalysisKind, section: &str) -> Usage {
+    use AnalysisKind::*;
+    use Usage::*;
+    let aero_kind = matches!(
+        kind,
+        StaticAeroelastic | Trim | Flutter | Manoeuvre | OptimalControl
+    );
+    match section {
+        "newton" => Optional,
+        "flight" if kind == Trim => Required,
+        "flight" | "aero" if aero_kind => Optional,
+        "simulation" if matches!(kind, Manoeuvre | OptimalControl) => Optional,
+        "control" if kind == Manoeuvre => Required,
+        "control" if kind == OptimalControl => Optional,
+        "loads" if kind == StructuralStatic => Required,
+        "modal" if kind == Modal => Optional,
+        "flutter" if kind == Flutter => Optional,
+        "optimal" if kind == OptimalControl => Optional,
+        _ => Unused,
+    }
+}
+
+/// Whether `name` is a valid study name (a hive partition value that no reader mistakes for
+/// a number or a path).
+pub fn valid_study_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic())
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        && name.len() <= 100
+}
+
+/// Check everything serde cannot: ranges, exclusive options, sections per kind.
+pub fn validate(spec: &StudySpec) -> Issues {
+    let mut is = Issues::default();
+    let root = FieldPath::root();
+    if !valid_study_name(&spec.study) {
+        is.push(
+            root.key("study"),
+            format!(
+                "expected a name starting with a letter, then letters, digits, `_` or `-` (at most 100), found {:?}",
+                spec.study
+            ),
+        );
+    }
+    for section in SECTIONS {
+        let given = section_given(spec, section);
+        match (usage(spec.kind, section), given) {
+            (Usage::Required, false) => is.push(
+                root.key(section),
+                format!("kind `{}` needs a `{section}` section", spec.kind.as_str()),
+            ),
+            (Usage::Unused, true) => is.push(
+                root.key(section),
+                format!(
+                    "section `{section}` is not used by kind `{}`; remove it",
+                    spec.kind.as_str()
+                ),
+            ),
+            _ => {}
+        }
+    }
+    wing(&mut is, &root.key("wing"), &spec.wing);
+    if let Some(f) = &spec.flight {
+        flight(&mut is, &root.key("flight"), f, spec.kind);
+    } else if spec.kind == AnalysisKind::Trim {
+        // Reported above as a missing section.
+    }
+    if let Some(a) = &spec.aero {
+        let at = root.key("aero");
+        is.at_least(&at, "chordwise_panels", a.chordwise_panels, 1);
+        if let Some(n) = a.spanwise_panels {
+            is.at_least(&at, "spanwise_panels", n, 1);
+        }
+        is.positive(&at, "wake_chords", a.wake_chords);
+    }
+    if let Some(s) = &spec.simulation {
+        let at = root.key("simulation");
+        is.positive(&at, "duration_s", s.duration_s);
+        if let Some(dt) = s.dt_s {
+            is.positive(&at, "dt_s", dt);
+            if dt.is_finite() && dt >= s.duration_s {
+                is.push(
+                    at.key("dt_s"),
+                    format!(
+                        "expected a time step below duration_s = {}, found {dt}",
+                        s.duration_s
+                    ),
+                );
+            }
+        }
+        is.at_least(&at, "fsi_max_iterations", s.fsi_max_iterations, 1);
+        is.positive(&at, "fsi_tolerance", s.fsi_tolerance);
+    }
+    if let Some(c) = &spec.control {
+        control(&mut is, &root.key("control"), c, spec.kind);
+    }
+    if let Some(l) = &spec.loads {
+        let at = root.key("loads");
+        is.finite(&at, "tip_force_n", &l.tip_force_n);
+        is.finite(&at, "tip_moment_nm", &l.tip_moment_nm);
+    }
+    if let Some(m) = &spec.modal {
+        is.at_least(&root.key("modal"), "modes", m.modes, 1);
+    }
+    if let Some(f) = &spec.flutter {
+        let at = root.key("flutter");
+        is.positive(&at, "speed_start_mps", f.speed_start_mps);
+        if f.speed_end_mps.is_nan() || f.speed_end_mps <= f.speed_start_mps {
+            is.push(
+                at.key("speed_end_mps"),
+                format!(
+                    "expected a speed above speed_start_mps = {}, found {}",
+                    f.speed_start_mps, f.speed_end_mps
+                ),
+            );
+        }
+        is.at_least(&at, "speed_steps", f.speed_steps, 2);
+        is.at_least(&at, "modes", f.modes, 1);
+    }
+    if let Some(o) = &spec.optimal {
+        optimal(&mut is, &root.key("optimal"), o);
+    }
+    if let Some(n) = &spec.newton {
+        let at = root.key("newton");
+        is.at_least(&at, "max_iterations", n.max_iterations, 1);
+        is.positive(&at, "tolerance", n.tolerance);
+        is.at_least(&at, "load_steps", n.load_steps, 1);
+    }
+    is
+}
+
+fn section_given(spec: &StudySpec, section: &str) -> bool {
+    match section {
+        "flight" => spec.flight.is_some(),
+        "aero" => spec.aero.is_some(),
+        "simulation" => spec.simulation.is_some(),
+        "control" => spec.control.is_some(),
+        "loads" => spec.loads.is_some(),
+        "modal" => spec.modal.is_some(),
+        "flutter" => spec.flutter.is_some(),
+        "optimal" => spec.optimal.is_some(),
+        "newton" => spec.newton.is_some(),
+        _ => false,
+    }
+}
+
+fn wing(is: &mut Issues, at: &FieldPath, w: &WingSpec) {
+    is.positive(at, "stiffness_factor", w.stiffness_factor);
+    is.positive(at, "torsion_factor", w.torsion_factor);
+    is.at_least(at, "elements", w.elements, 1);
+    let a = at.key("aileron");
+    is.within(&a, "span_start", w.aileron.span_start, 0.0, 1.0);
+    is.within(&a, "span_end", w.aileron.span_end, 0.0, 1.0);
+    if w.aileron.span_end <= w.aileron.span_start {
+        is.push(
+            a.key("span_end"),
+            format!(
+                "expected span_end above span_start = {}, found {}",
+                w.aileron.span_start, w.aileron.span_end
+            ),
+        );
+    }
+    if !(w.aileron.chord_fraction > 0.0 && w.aileron.chord_fraction <= 1.0) {
+        is.push(
+            a.key("chord_fraction"),
+            format!(
+                "expected a number in (0, 1], found {}",
+                w.aileron.chord_fraction
+            ),
+        );
+    }
+    let custom = [
+        ("semi_span_m", w.semi_span_m),
+        ("chord_m", w.chord_m),
+        ("elastic_axis", w.elastic_axis),
+        ("mass_axis", w.mass_axis),
+        ("mass_per_length_kg_m", w.mass_per_length_kg_m),
+        ("inertia_per_length_kg_m", w.inertia_per_length_kg_m),
+        ("ea_n", w.ea_n),
+        ("ga_n", w.ga_n),
+        ("gj_nm2", w.gj_nm2),
+        ("ei_flap_nm2", w.ei_flap_nm2),
+        ("ei_chord_nm2", w.ei_chord_nm2),
+    ];
+    for (name, value) in custom {
+        match (w.preset, value) {
+            (WingPreset::Hale, Some(_)) => is.push(
+                at.key(name),
+                "only a custom wing takes this field; set `preset: custom` or remove it",
+            ),
+            (WingPreset::Custom, None) => is.push(at.key(name), "a custom wing needs this field"),
+            (WingPreset::Custom, Some(v)) if name == "elastic_axis" || name == "mass_axis" => {
+                is.within(at, name, v, 0.0, 1.0)
+            }
+            (WingPreset::Custom, Some(v)) => is.positive(at, name, v),
+            (WingPreset::Hale, None) => {}
+        }
+    }
+}
+
+fn flight(is: &mut Issues, at: &FieldPath, f: &FlightSpec, kind: AnalysisKind) {
+    is.positive(at, "speed_mps", f.speed_mps);
+    is.within(at, "altitude_m", f.altitude_m, 0.0, 86_000.0);
+    if let Some(l) = f.trim_lift_n {
+        is.positive(at, "trim_lift_n", l);
+    }
+    if let Some(p) = f.pitch_deg {
+        is.within(at, "pitch_deg", p, -30.0, 30.0);
+    }
+    if f.trim_lift_n.is_some() && f.pitch_deg.is_some() {
+        is.push(
+            at.key("pitch_deg"),
+            "expected either trim_lift_n or pitch_deg, not both",
+        );
+    }
+    if kind == AnalysisKind::Trim && f.trim_lift_n.is_none() {
+        is.push(
+            at.key("trim_lift_n"),
+            "kind `trim` needs the lift to trim for (trim_lift_n, N)",
+        );
+    }
+}
+
+fn control(is: &mut Issues, at: &FieldPath, c: &ControlSpec, kind: AnalysisKind) {
+    let path = at.key("aileron_deg");
+    if kind == AnalysisKind::Manoeuvre && c.aileron_deg.is_empty() {
+        is.push(
+            path.clone(),
+            "expected at least one (t_s, deflection_deg) breakpoint",
+        );
+    }
+    for (i, [t, b]) in c.aileron_deg.iter().enumerate() {
+        if !(t.is_finite() && *t >= 0.0) {
+            is.push(
+                path.index(i).index(0),
+                format!("expected a time ≥ 0 s, found {t}"),
+            );
+        }
+        if !(b.is_finite() && b.abs() <= 30.0) {
+            is.push(
+                path.index(i).index(1),
+                format!("expected a deflection in [-30, 30] deg, found {b}"),
+            );
+        }
+        if i > 0 && *t <= c.aileron_deg[i - 1][0] {
+            is.push(
+                path.index(i).index(0),
+                format!(
+                    "expected times strictly increasing, found {t} after {}",
+                    c.aileron_deg[i - 1][0]
+                ),
+            );
+        }
+    }
+}
+
+fn optimal(is: &mut Issues, at: &FieldPath, o: &OptimalSpec) {
+    is.positive(at, "side_force_fraction", o.side_force_fraction);
+    is.positive(at, "rise_time_s", o.rise_time_s);
+    is.positive(at, "settle_time_s", o.settle_time_s);
+    is.positive(at, "kappa", o.kappa);
+    is.positive(at, "aileron_max_deg", o.aileron_max_deg);
+    is.positive(at, "aileron_rate_max_deg_s", o.aileron_rate_max_deg_s);
+    if !(1..=5).contains(&o.spline_degree) {
+        is.push(
+            at.key("spline_degree"),
+            format!("expected an integer in [1, 5], found {}", o.spline_degree),
+        );
+    }
+    is.at_least(at, "control_points", o.control_points, o.spline_degree + 1);
+    is.positive(at, "relative_tolerance", o.relative_tolerance);
+    is.at_least(at, "max_iterations", o.max_iterations, 1);
+}
