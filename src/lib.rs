@@ -9,11 +9,14 @@
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
 
+pub mod aeroelastic;
 pub mod atmosphere;
 pub mod beam;
 pub mod bench;
 pub mod cli;
+pub mod lake;
 pub mod math;
+pub mod study;
 pub mod uvlm;
 pub mod wing;
 
@@ -26,4 +29,10 @@ pub enum Error {
     /// A UVLM model or solver error.
     #[error(transparent)]
     Uvlm(#[from] uvlm::UvlmError),
+    /// A study file could not be read, validated or planned.
+    #[error(transparent)]
+    Study(#[from] study::StudyError),
+    /// Writing or reading the data lake failed.
+    #[error(transparent)]
+    Lake(#[from] lake::LakeError),
 }

@@ -1,0 +1,25 @@
+//! Aeroelastic coupling of the beam and the UVLM: the coupled model and its load and
+//! displacement transfer, the static aeroelastic equilibrium and trim (the paper's Sec. III.A
+//! and Fig. 2).
+
+pub mod model;
+pub mod statics;
+pub mod trim;
+
+pub use model::{AeroelasticModel, AileronLayout, Side};
+pub use statics::{FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic};
+pub use trim::{TrimSettings, TrimSolution, trim};
+
+/// Errors of the coupled analyses.
+#[derive(Debug, thiserror::Error)]
+pub enum AeroelasticError {
+    /// A beam model or solver error.
+    #[error(transparent)]
+    Beam(#[from] crate::beam::BeamError),
+    /// A UVLM model or solver error.
+    #[error(transparent)]
+    Uvlm(#[from] crate::uvlm::UvlmError),
+    /// Settings out of range.
+    #[error("invalid settings: {0}")]
+    InvalidSettings(String),
+}
