@@ -34,10 +34,8 @@ pub struct ShardArgs {
 
 impl ShardArgs {
     fn resolve(&self) -> anyhow::Result<Shard> {
-        Shard::from_env(self.shard.as_deref(), self.shard_count, &|k| {
-            std::env::var(k).ok()
-        })
-        .map_err(|e| anyhow::anyhow!("shard: {e}"))
+        Shard::from_env(self.shard.as_deref(), self.shard_count, &|k| std::env::var(k).ok())
+            .map_err(|e| anyhow::anyhow!("shard: {e}"))
     }
 }
 
@@ -122,31 +120,17 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                     }
                 }
             }
-            Ok(if bad {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            })
+            Ok(if bad { ExitCode::from(2) } else { ExitCode::SUCCESS })
         }
-        Command::Plan {
-            file,
-            json,
-            explain,
-            out,
-            shard,
-        } => {
+        Command::Plan { file, json, explain, out, shard } => {
             let study = crate::study::load(&file)?;
             let shard = shard.resolve()?;
             let shards = plan::shard_of(&study.tasks, shard.count);
             let keep = |i: usize| shards[i] == shard.index;
             if explain {
                 let rows = plan::explain(&study, &out, shard.count)?;
-                let rows: Vec<_> = rows
-                    .into_iter()
-                    .enumerate()
-                    .filter(|(i, _)| keep(*i))
-                    .map(|(_, r)| r)
-                    .collect();
+                let rows: Vec<_> =
+                    rows.into_iter().enumerate().filter(|(i, _)| keep(*i)).map(|(_, r)| r).collect();
                 if json {
                     println!("{}", serde_json::to_string_pretty(&rows)?);
                 } else {
@@ -164,10 +148,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                         let state = serde_json::to_value(&r.state)?;
                         let state = state.as_str().unwrap_or("?");
                         let label = study.tasks[r.index].label();
-                        println!(
-                            "{:>5}  {}  {:<7}  {}  -- {}",
-                            r.index, r.task_id, state, label, r.reason
-                        );
+                        println!("{:>5}  {}  {:<7}  {}  -- {}", r.index, r.task_id, state, label, r.reason);
                     }
                 }
             } else if json {
@@ -188,19 +169,9 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run {
-            file,
-            out,
-            jobs,
-            force,
-            retry_failed,
-            quiet,
-            delay_ms,
-            shard,
-        } => {
+        Command::Run { file, out, jobs, force, retry_failed, quiet, delay_ms, shard } => {
             let study = crate::study::load(&file)?;
-            let jobs =
-                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             anyhow::ensure!(jobs >= 1, "--jobs must be at least 1");
             let opts = RunOptions {
                 out,
@@ -221,11 +192,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                     opts.out.display()
                 );
             }
-            Ok(if summary.failed() > 0 {
-                ExitCode::from(1)
-            } else {
-                ExitCode::SUCCESS
-            })
+            Ok(if summary.failed() > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
         }
         Command::Schema => {
             print!("{}", crate::study::json_schema());

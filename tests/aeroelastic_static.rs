@@ -30,19 +30,30 @@ fn stiff_wing_reproduces_the_flat_plate_lift_slope() {
     let model = AeroelasticModel::new(&wing, false, false, 8, None).unwrap();
     let (u, rho, alpha) = (10.0_f64, 1.225, 1.0_f64.to_radians());
     let flight = FlightCondition { speed_mps: u, density_kg_m3: rho, pitch_rad: alpha };
-    let sol = solve_static_aeroelastic(&model, &flight, &UvlmSettings::default(), &StaticCouplingSettings::default(), None)
-        .unwrap();
+    let sol = solve_static_aeroelastic(
+        &model,
+        &flight,
+        &UvlmSettings::default(),
+        &StaticCouplingSettings::default(),
+        None,
+    )
+    .unwrap();
     assert_eq!(sol.status, SolveStatus::Converged);
     let cl_alpha = sol.lift_n / (0.5 * rho * u * u * 8.0 * alpha);
     let err = (cl_alpha - 4.5861).abs() / 4.5861;
-    println!("coupled stiff AR 8: CLα = {cl_alpha:.4} /rad vs 4.5861 ({err:.1e}), {} iterations", sol.iterations);
+    println!(
+        "coupled stiff AR 8: CLα = {cl_alpha:.4} /rad vs 4.5861 ({err:.1e}), {} iterations",
+        sol.iterations
+    );
     assert!(err < 0.03);
 }
 
 /// Paper Fig. 2 (coarse): the σ = 1 HALE wing trimmed for 488 N at 25 m/s and 20 km
 /// (REFERENCES.md: vertical tip deflection ≈ 0.22 L, fore-shortening ≈ 3 % L), and the pitch
 /// falling as σ falls. Coarse mesh (8 elements per semi-span, 2 chordwise panels): the
-/// tolerances are the acceptance bands of the issue (15 % and 30 %).
+/// tolerances are the acceptance bands of the issue (15 % and 30 %). The paper's tip
+/// displacements match the body-frame (A) components: in G the vertical deflection also
+/// moves the tip aft by Δz sin(pitch).
 #[test]
 fn hale_trim_tip_deflection_and_pitch_trend() {
     let rho = flexwing::atmosphere::standard_atmosphere(20_000.0).unwrap().density_kg_m3;
@@ -63,7 +74,15 @@ fn hale_trim_tip_deflection_and_pitch_trend() {
         assert_eq!(sol.status, SolveStatus::Converged);
         let eq = &sol.equilibrium;
         let tip = eq.state.position(wing.tip_node());
-        let d = eq.state.body.c_ga() * (tip - nalgebra::Vector3::new(16.0, 0.0, 0.0)) / 16.0;
+        let d_a = (tip - nalgebra::Vector3::new(16.0, 0.0, 0.0)) / 16.0;
+        let d = eq.state.body.c_ga() * d_a;
+        println!(
+            "σ = {sigma}: tip Δ/L in A = ({:.4}, {:.5}, {:.4}), sweep {:.3}°",
+            d_a.x,
+            d_a.y,
+            d_a.z,
+            (d_a.y / (1.0 + d_a.x)).atan().to_degrees()
+        );
         println!(
             "σ = {sigma}: pitch {:.3}°, lift {:.2} N, tip Δ/L = ({:.4}, {:.5}, {:.4}), {} trim solves",
             sol.pitch_rad.to_degrees(),
@@ -76,6 +95,9 @@ fn hale_trim_tip_deflection_and_pitch_trend() {
         if sigma == 1.0 {
             assert!((d.z - 0.22).abs() / 0.22 < 0.15, "vertical tip deflection {}", d.z);
             assert!((-d.x - 0.03).abs() / 0.03 < 0.30, "fore-shortening {}", -d.x);
+            // "chord-wise sweep of order 0.2°" (the paper's ΔR_ty is in the body frame A).
+            let sweep = (d_a.y / (1.0 + d_a.x)).atan().to_degrees().abs();
+            assert!((0.1..0.4).contains(&sweep), "sweep {sweep}°");
         }
         pitch.push(sol.pitch_rad);
     }

@@ -10,9 +10,7 @@ const BIN: &str = env!("CARGO_BIN_EXE_flexwing");
 
 /// A fresh directory for one test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("study_cli")
-        .join(name);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("study_cli").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -41,17 +39,9 @@ fn plan_ids(file: &Path, extra: &[&str]) -> Vec<String> {
     let mut args = vec!["plan", s(file), "--json"];
     args.extend_from_slice(extra);
     let out = flexwing(&args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|t| t["task_id"].as_str().unwrap().to_owned())
-        .collect()
+    v.as_array().unwrap().iter().map(|t| t["task_id"].as_str().unwrap().to_owned()).collect()
 }
 
 fn parts(dir: &Path) -> BTreeSet<String> {
@@ -98,36 +88,19 @@ fn product_times_zip_gives_the_task_count() {
     for t in tasks {
         let tf = t["config"]["wing"]["torsion_factor"].as_f64().unwrap();
         let el = t["config"]["wing"]["elements"].as_u64().unwrap();
-        assert_eq!(
-            el,
-            8 + 2 * (tf as u64 - 1),
-            "zip pairs torsion_factor with elements"
-        );
+        assert_eq!(el, 8 + 2 * (tf as u64 - 1), "zip pairs torsion_factor with elements");
     }
     assert_eq!(tasks[0]["config"]["wing"]["stiffness_factor"], 1.0);
     assert_eq!(tasks[7]["config"]["wing"]["stiffness_factor"], 1.0);
     assert_eq!(tasks[8]["config"]["wing"]["stiffness_factor"], 1.5);
-    let ids: BTreeSet<&str> = tasks
-        .iter()
-        .map(|t| t["task_id"].as_str().unwrap())
-        .collect();
+    let ids: BTreeSet<&str> = tasks.iter().map(|t| t["task_id"].as_str().unwrap()).collect();
     assert_eq!(ids.len(), 24, "ids are distinct");
     // Ids are content hashes: stable across runs and independent of the description.
     let again = plan_ids(
-        &write(
-            &dir,
-            "grid2.yaml",
-            &GRID.replace("kind: modal", "description: x\nkind: modal"),
-        ),
+        &write(&dir, "grid2.yaml", &GRID.replace("kind: modal", "description: x\nkind: modal")),
         &[],
     );
-    assert_eq!(
-        again,
-        tasks
-            .iter()
-            .map(|t| t["task_id"].as_str().unwrap().to_owned())
-            .collect::<Vec<_>>()
-    );
+    assert_eq!(again, tasks.iter().map(|t| t["task_id"].as_str().unwrap().to_owned()).collect::<Vec<_>>());
 }
 
 /// (file text, expected "line:column", expected path, expected phrase)
@@ -138,12 +111,7 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "wing",
         "unknown field `stifness_factor`",
     ),
-    (
-        "study: bad\nkind: modal\nwing:\n  elements: many\n",
-        ":4:13:",
-        "wing.elements",
-        "invalid type",
-    ),
+    ("study: bad\nkind: modal\nwing:\n  elements: many\n", ":4:13:", "wing.elements", "invalid type"),
     (
         "study: bad\nkind: modal\nwing:\n  preset: hale\n  stiffness_factor: -1.0\n",
         ":5:21:",
@@ -186,12 +154,7 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "sweep.product.\"wing.support\"[1]",
         "unknown variant `clamped`",
     ),
-    (
-        "study: bad\nkind: modall\nwing: {}\n",
-        ":2:7:",
-        "kind",
-        "unknown variant `modall`",
-    ),
+    ("study: bad\nkind: modall\nwing: {}\n", ":2:7:", "kind", "unknown variant `modall`"),
     (
         "study: bad\nkind: modal\nwing: {}\nflight:\n  speed_mps: 25.0\n",
         ":5:3:",
@@ -216,14 +179,8 @@ fn invalid_studies_name_line_column_and_path_and_write_nothing() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "case {i}: {err}");
         let expected = format!("bad{i}.yaml{at} {path}: ");
-        assert!(
-            err.contains(&expected),
-            "case {i}: expected `{expected}` in:\n{err}"
-        );
-        assert!(
-            err.contains(phrase),
-            "case {i}: expected `{phrase}` in:\n{err}"
-        );
+        assert!(err.contains(&expected), "case {i}: expected `{expected}` in:\n{err}");
+        assert!(err.contains(phrase), "case {i}: expected `{phrase}` in:\n{err}");
         assert!(!lake.exists(), "case {i}: nothing may be written");
         // validate reports the same.
         let v = flexwing(&["validate", s(&file)]);
@@ -248,39 +205,21 @@ fn a_killed_run_resumes_without_losing_or_duplicating_tasks() {
     let lake = dir.join("lake");
     let runs = lake.join("runs").join("study=slow");
     let mut child = Command::new(BIN)
-        .args([
-            "run",
-            s(&file),
-            "--out",
-            s(&lake),
-            "--jobs",
-            "1",
-            "--delay-ms",
-            "400",
-        ])
+        .args(["run", s(&file), "--out", s(&lake), "--jobs", "1", "--delay-ms", "400"])
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
     let start = Instant::now();
     while parts(&runs).len() < 3 {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "run made no progress"
-        );
+        assert!(start.elapsed() < Duration::from_secs(60), "run made no progress");
         std::thread::sleep(Duration::from_millis(20));
     }
     child.kill().unwrap();
     child.wait().unwrap();
     let before = parts(&runs);
-    assert!(
-        before.len() >= 3 && before.len() < 8,
-        "killed mid-run: {} finished",
-        before.len()
-    );
-    let mtimes: Vec<_> = before
-        .iter()
-        .map(|p| std::fs::metadata(runs.join(p)).unwrap().modified().unwrap())
-        .collect();
+    assert!(before.len() >= 3 && before.len() < 8, "killed mid-run: {} finished", before.len());
+    let mtimes: Vec<_> =
+        before.iter().map(|p| std::fs::metadata(runs.join(p)).unwrap().modified().unwrap()).collect();
     // Every visible part is complete (readable with its footer).
     for p in &before {
         flexwing::lake::index::read_runs_part(&runs.join(p)).unwrap();
@@ -288,33 +227,21 @@ fn a_killed_run_resumes_without_losing_or_duplicating_tasks() {
     let plan = flexwing(&["plan", s(&file), "--explain", "--out", s(&lake)]);
     let text = String::from_utf8_lossy(&plan.stdout);
     assert!(
-        text.contains(&format!(
-            "{} done, {} pending, 0 stale",
-            before.len(),
-            8 - before.len()
-        )),
+        text.contains(&format!("{} done, {} pending, 0 stale", before.len(), 8 - before.len())),
         "{text}"
     );
 
     let out = flexwing(&["run", s(&file), "--out", s(&lake), "--jobs", "2"]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains(&format!(
-            "{} already finished, {} to run",
-            before.len(),
-            8 - before.len()
-        )),
+        err.contains(&format!("{} already finished, {} to run", before.len(), 8 - before.len())),
         "{err}"
     );
     let after = parts(&runs);
     assert_eq!(after.len(), 8);
     assert!(before.is_subset(&after));
     for (p, m) in before.iter().zip(&mtimes) {
-        assert_eq!(
-            std::fs::metadata(runs.join(p)).unwrap().modified().unwrap(),
-            *m,
-            "{p} was rewritten"
-        );
+        assert_eq!(std::fs::metadata(runs.join(p)).unwrap().modified().unwrap(), *m, "{p} was rewritten");
     }
     // No leftover temporary files, one runs row per task.
     let hidden: Vec<_> = std::fs::read_dir(&runs)
@@ -343,11 +270,7 @@ fn shards_partition_the_plan() {
         let mut total = 0;
         for i in 0..n {
             let ids = plan_ids(&file, &["--shard", &format!("{i}/{n}")]);
-            assert!(
-                ids.len() <= 24 / n + 1 && ids.len() + 1 >= 24 / n,
-                "balanced: {} of {n}",
-                ids.len()
-            );
+            assert!(ids.len() <= 24 / n + 1 && ids.len() + 1 >= 24 / n, "balanced: {} of {n}", ids.len());
             total += ids.len();
             union.extend(ids);
         }
@@ -365,12 +288,8 @@ fn shards_partition_the_plan() {
             .output()
             .unwrap();
         let v: serde_json::Value = serde_json::from_slice(&slurm.stdout).unwrap();
-        let ids: Vec<String> = v
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|t| t["task_id"].as_str().unwrap().to_owned())
-            .collect();
+        let ids: Vec<String> =
+            v.as_array().unwrap().iter().map(|t| t["task_id"].as_str().unwrap().to_owned()).collect();
         assert_eq!(ids, flag);
         let k8s = Command::new(BIN)
             .args(["plan", s(&file), "--json", "--shard-count", "3"])
@@ -379,35 +298,18 @@ fn shards_partition_the_plan() {
             .output()
             .unwrap();
         let v: serde_json::Value = serde_json::from_slice(&k8s.stdout).unwrap();
-        let ids: Vec<String> = v
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|t| t["task_id"].as_str().unwrap().to_owned())
-            .collect();
+        let ids: Vec<String> =
+            v.as_array().unwrap().iter().map(|t| t["task_id"].as_str().unwrap().to_owned()).collect();
         assert_eq!(ids, flag);
     }
     // Running the shards into one lake gives the whole plan, each task once.
     let lake = dir.join("lake");
     for i in 0..3 {
-        flexwing(&[
-            "run",
-            s(&file),
-            "--out",
-            s(&lake),
-            "--shard",
-            &format!("{i}/3"),
-            "-q",
-        ]);
+        flexwing(&["run", s(&file), "--out", s(&lake), "--shard", &format!("{i}/3"), "-q"]);
     }
     let rows = flexwing::lake::index::runs(&lake, "grid").unwrap();
     assert_eq!(rows.len(), 24);
-    assert_eq!(
-        rows.iter()
-            .map(|r| r.task_id.clone())
-            .collect::<BTreeSet<_>>(),
-        all
-    );
+    assert_eq!(rows.iter().map(|r| r.task_id.clone()).collect::<BTreeSet<_>>(), all);
 }
 
 #[test]
@@ -422,19 +324,12 @@ fn unimplemented_kinds_are_recorded_as_failed_and_the_run_goes_on() {
     );
     let lake = dir.join("lake");
     let out = flexwing(&["run", s(&file), "--out", s(&lake), "--jobs", "2"]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "a failed task makes the exit code non-zero"
-    );
+    assert_eq!(out.status.code(), Some(1), "a failed task makes the exit code non-zero");
     let rows = flexwing::lake::index::runs(&lake, "roll").unwrap();
     assert_eq!(rows.len(), 6, "every task recorded");
     for r in &rows {
         assert_eq!(r.status, "failed");
-        assert_eq!(
-            r.error.as_deref(),
-            Some("analysis kind not yet implemented")
-        );
+        assert_eq!(r.error.as_deref(), Some("analysis kind not yet implemented"));
     }
     // Recorded failures are finished tasks: skipped on re-run, still reported in the exit code.
     let out = flexwing(&["run", s(&file), "--out", s(&lake)]);
@@ -456,14 +351,7 @@ fn explain_reports_stale_results_and_why() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("0 done, 0 pending, 8 stale"), "{text}");
     assert!(text.contains("wing.elements: 8 → 16"), "{text}");
-    let out = flexwing(&[
-        "plan",
-        s(&changed),
-        "--explain",
-        "--json",
-        "--out",
-        s(&lake),
-    ]);
+    let out = flexwing(&["plan", s(&changed), "--explain", "--json", "--out", s(&lake)]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(v.as_array().unwrap().iter().all(|t| t["state"] == "stale"));
 }
@@ -480,22 +368,12 @@ fn the_checked_in_schema_is_not_stale() {
     );
     let v: serde_json::Value = serde_json::from_str(&generated).unwrap();
     assert!(v["properties"]["sweep"].is_object());
-    assert!(
-        v["required"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .any(|r| r == "kind")
-    );
+    assert!(v["required"].as_array().unwrap().iter().any(|r| r == "kind"));
 }
 
 #[test]
 fn quickstart_is_valid() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/quickstart.yaml");
     let out = flexwing(&["validate", s(&file)]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }

@@ -12,9 +12,7 @@ use flexwing::study::sink::{ModeRow, Progress, TaskOutcome, TaskSink};
 use polars::prelude::*;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("study_lake")
-        .join(name);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("study_lake").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -40,21 +38,11 @@ fn double(task: &ResolvedTask, sink: &mut dyn TaskSink, progress: &dyn Progress)
         panic!("solver blew up at sigma = 3");
     }
     for m in 0..modes {
-        sink.mode(ModeRow::from_frequency(
-            None,
-            m,
-            sigma * (m + 1) as f64,
-            0.0,
-        ));
+        sink.mode(ModeRow::from_frequency(None, m, sigma * (m + 1) as f64, 0.0));
         progress.advance(1);
     }
     sink.metric("first_freq_hz", sigma, "Hz");
-    sink.beam_snapshot(
-        0,
-        0.0,
-        &[[0.0, 0.0, 0.0], [1.0, 0.0, sigma]],
-        &[[0.0; 3], [0.1, 0.0, 0.0]],
-    );
+    sink.beam_snapshot(0, 0.0, &[[0.0, 0.0, 0.0], [1.0, 0.0, sigma]], &[[0.0; 3], [0.1, 0.0, 0.0]]);
     if sigma == 4.0 {
         TaskOutcome::Diverged("Newton residual grew 1e6 times".into())
     } else {
@@ -64,9 +52,7 @@ fn double(task: &ResolvedTask, sink: &mut dyn TaskSink, progress: &dyn Progress)
 
 fn strs(df: &DataFrame, name: &str) -> Vec<String> {
     let ca = df.column(name).unwrap().str().unwrap();
-    (0..ca.len())
-        .map(|i| ca.get(i).unwrap().to_owned())
-        .collect()
+    (0..ca.len()).map(|i| ca.get(i).unwrap().to_owned()).collect()
 }
 
 fn opts(out: &Path) -> RunOptions {
@@ -91,58 +77,29 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     assert_eq!(summary.failed(), 2, "the panic and the divergence");
     let status: Vec<_> = summary.tasks.iter().map(|t| t.status.as_str()).collect();
     assert_eq!(status, ["ok", "ok", "failed", "diverged"]);
-    assert!(
-        summary.tasks[2]
-            .reason
-            .as_deref()
-            .unwrap()
-            .contains("solver blew up at sigma = 3")
-    );
+    assert!(summary.tasks[2].reason.as_deref().unwrap().contains("solver blew up at sigma = 3"));
 
     // runs: one row per task, parameters as typed columns, study from the hive path.
     let runs = lake::read::collect(
-        lake::read::scan(&out, Table::Runs)
-            .unwrap()
-            .sort(["stiffness_factor"], Default::default()),
+        lake::read::scan(&out, Table::Runs).unwrap().sort(["stiffness_factor"], Default::default()),
     )
     .unwrap();
     assert_eq!(runs.height(), 4);
-    let sigma: Vec<f64> = runs
-        .column("stiffness_factor")
-        .unwrap()
-        .f64()
-        .unwrap()
-        .into_no_null_iter()
-        .collect();
+    let sigma: Vec<f64> =
+        runs.column("stiffness_factor").unwrap().f64().unwrap().into_no_null_iter().collect();
     assert_eq!(sigma, [1.0, 2.0, 3.0, 4.0]);
     let st: Vec<String> = strs(&runs, "status");
     assert_eq!(st, ["ok", "ok", "failed", "diverged"]);
-    let elements: Vec<i64> = runs
-        .column("elements")
-        .unwrap()
-        .i64()
-        .unwrap()
-        .into_no_null_iter()
-        .collect();
+    let elements: Vec<i64> = runs.column("elements").unwrap().i64().unwrap().into_no_null_iter().collect();
     assert_eq!(elements, [8; 4]);
-    assert_eq!(
-        runs.column("speed_mps").unwrap().null_count(),
-        4,
-        "modal has no flight speed"
-    );
+    assert_eq!(runs.column("speed_mps").unwrap().null_count(), 4, "modal has no flight speed");
     let studies: Vec<String> = strs(&runs, "study");
     assert_eq!(studies, ["lake_test"; 4]);
     let ids: Vec<String> = strs(&runs, "task_id");
-    let mut by_sigma: Vec<_> = study
-        .tasks
-        .iter()
-        .map(|t| (t.config.wing.stiffness_factor, t.id.as_str()))
-        .collect();
+    let mut by_sigma: Vec<_> =
+        study.tasks.iter().map(|t| (t.config.wing.stiffness_factor, t.id.as_str())).collect();
     by_sigma.sort_by(|a, b| a.0.total_cmp(&b.0));
-    assert_eq!(
-        ids,
-        by_sigma.iter().map(|x| x.1.to_owned()).collect::<Vec<_>>()
-    );
+    assert_eq!(ids, by_sigma.iter().map(|x| x.1.to_owned()).collect::<Vec<_>>());
 
     // modes: exactly the rows written (the failed task wrote none), filtered lazily.
     let modes = lake::read::collect(
@@ -161,21 +118,9 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     )
     .unwrap();
     assert_eq!(modes.height(), 9);
-    let f: Vec<f64> = modes
-        .column("freq_hz")
-        .unwrap()
-        .f64()
-        .unwrap()
-        .into_no_null_iter()
-        .collect();
+    let f: Vec<f64> = modes.column("freq_hz").unwrap().f64().unwrap().into_no_null_iter().collect();
     assert_eq!(f, [1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 4.0, 8.0, 12.0]);
-    let imag: Vec<f64> = modes
-        .column("imag")
-        .unwrap()
-        .f64()
-        .unwrap()
-        .into_no_null_iter()
-        .collect();
+    let imag: Vec<f64> = modes.column("imag").unwrap().f64().unwrap().into_no_null_iter().collect();
     assert!((imag[0] - 2.0 * std::f64::consts::PI).abs() < 1e-12);
     assert_eq!(modes.column("speed_mps").unwrap().null_count(), 9);
 
@@ -189,40 +134,17 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     let file = std::fs::File::open(&part).unwrap();
     let reader = parquet::file::reader::SerializedFileReader::new(file).unwrap();
     use parquet::file::reader::FileReader;
-    let kv = reader
-        .metadata()
-        .file_metadata()
-        .key_value_metadata()
-        .unwrap()
-        .clone();
-    let get = |k: &str| {
-        kv.iter()
-            .find(|x| x.key == k)
-            .and_then(|x| x.value.clone())
-            .unwrap()
-    };
+    let kv = reader.metadata().file_metadata().key_value_metadata().unwrap().clone();
+    let get = |k: &str| kv.iter().find(|x| x.key == k).and_then(|x| x.value.clone()).unwrap();
     assert_eq!(get("flexwing.version"), env!("CARGO_PKG_VERSION"));
     assert_eq!(get("flexwing.study_yaml"), STUDY);
-    assert_eq!(
-        get("flexwing.task_json"),
-        study.tasks[0].config.canonical_json()
-    );
+    assert_eq!(get("flexwing.task_json"), study.tasks[0].config.canonical_json());
     let arrow = |t: &flexwing::study::ResolvedTask| {
-        let f =
-            std::fs::File::open(lake::part_path(&out, Table::Runs, "lake_test", &t.id)).unwrap();
-        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(f)
-            .unwrap()
-            .schema()
-            .clone()
+        let f = std::fs::File::open(lake::part_path(&out, Table::Runs, "lake_test", &t.id)).unwrap();
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(f).unwrap().schema().clone()
     };
-    assert_eq!(
-        arrow(&study.tasks[0]).fields(),
-        arrow(&study.tasks[2]).fields()
-    );
-    assert_eq!(
-        arrow(&study.tasks[0]).fields(),
-        Table::Runs.schema().fields()
-    );
+    assert_eq!(arrow(&study.tasks[0]).fields(), arrow(&study.tasks[2]).fields());
+    assert_eq!(arrow(&study.tasks[0]).fields(), Table::Runs.schema().fields());
 
     // Re-running with --force rewrites the parts: still one row per task.
     let mut force = opts(&out);

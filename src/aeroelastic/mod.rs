@@ -7,7 +7,9 @@ pub mod statics;
 pub mod trim;
 
 pub use model::{AeroelasticModel, AileronLayout, Side};
-pub use statics::{FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic};
+pub use statics::{
+    FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic,
+};
 pub use trim::{TrimSettings, TrimSolution, trim};
 
 /// Errors of the coupled analyses.

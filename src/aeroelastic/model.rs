@@ -107,10 +107,18 @@ impl AeroelasticModel {
             let hinge_fraction = 1.0 - a.chord_fraction;
             let root = wing.root_node();
             if wing.support == Support::Hinge {
-                specs.push(ControlSurfaceSpec { station_start: root - end, station_end: root - start, hinge_fraction });
+                specs.push(ControlSurfaceSpec {
+                    station_start: root - end,
+                    station_end: root - start,
+                    hinge_fraction,
+                });
                 sides.push(Side::Left);
             }
-            specs.push(ControlSurfaceSpec { station_start: root + start, station_end: root + end, hinge_fraction });
+            specs.push(ControlSurfaceSpec {
+                station_start: root + start,
+                station_end: root + end,
+                hinge_fraction,
+            });
             sides.push(Side::Right);
         }
         let lattice = Lattice::new(chordwise_panels, &sections, &specs)?;

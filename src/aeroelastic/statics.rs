@@ -179,7 +179,8 @@ pub fn solve_static_aeroelastic(
         let structural = solve_static(&model.beam, &loads, &settings.newton, Some(&state))?;
         if structural.status != SolveStatus::Converged {
             // Retry from the undeformed shape with load steps before giving up.
-            let stepped = NewtonSettings { load_steps: settings.newton.load_steps.max(10), ..settings.newton.clone() };
+            let stepped =
+                NewtonSettings { load_steps: settings.newton.load_steps.max(10), ..settings.newton.clone() };
             let retry = solve_static(&model.beam, &loads, &stepped, None)?;
             if retry.status != SolveStatus::Converged {
                 out.status = retry.status;

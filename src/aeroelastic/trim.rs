@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use super::AeroelasticError;
 use super::model::AeroelasticModel;
-use super::statics::{FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic};
+use super::statics::{
+    FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic,
+};
 use crate::beam::SolveStatus;
 use crate::uvlm::UvlmSettings;
 
@@ -90,11 +92,21 @@ pub fn trim(
         }
         let err = s1.lift_n - target_lift_n;
         if err.abs() <= settings.tolerance * target_lift_n.abs() {
-            return Ok(TrimSolution { status: SolveStatus::Converged, pitch_rad: a1, equilibrium: s1, history });
+            return Ok(TrimSolution {
+                status: SolveStatus::Converged,
+                pitch_rad: a1,
+                equilibrium: s1,
+                history,
+            });
         }
         let slope = (s1.lift_n - s0.lift_n) / (a1 - a0);
         if !(slope.abs() > 0.0 && slope.is_finite()) {
-            return Ok(TrimSolution { status: SolveStatus::Diverged, pitch_rad: a1, equilibrium: s1, history });
+            return Ok(TrimSolution {
+                status: SolveStatus::Diverged,
+                pitch_rad: a1,
+                equilibrium: s1,
+                history,
+            });
         }
         let a2 = a1 - err / slope;
         let s2 = solve(a2, Some(&s1.state))?;

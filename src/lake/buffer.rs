@@ -57,12 +57,7 @@ impl TableBuffer {
                 _ => Col::Str(StringBuilder::new()),
             })
             .collect();
-        Self {
-            table,
-            schema,
-            cols,
-            rows: 0,
-        }
+        Self { table, schema, cols, rows: 0 }
     }
 
     /// Rows so far.
@@ -77,10 +72,7 @@ impl TableBuffer {
 
     /// Append one row; the cells follow the schema's column order and types.
     pub fn push(&mut self, cells: Vec<Cell>) -> Result<(), LakeError> {
-        let bad = |message: String| LakeError::Schema {
-            table: self.table.name(),
-            message,
-        };
+        let bad = |message: String| LakeError::Schema { table: self.table.name(), message };
         if cells.len() != self.cols.len() {
             return Err(bad(format!(
                 "row has {} cells, schema has {} columns",
@@ -99,10 +91,7 @@ impl TableBuffer {
                     | (Col::Str(_), Cell::Str(_))
                     | (Col::List(_), Cell::ListF64(_))
             );
-            let null = matches!(
-                cell,
-                Cell::F64(None) | Cell::I64(None) | Cell::Bool(None) | Cell::Str(None)
-            );
+            let null = matches!(cell, Cell::F64(None) | Cell::I64(None) | Cell::Bool(None) | Cell::Str(None));
             if !ok || (null && !field.is_nullable()) {
                 return Err(bad(format!("column {} got {cell:?}", field.name())));
             }
@@ -140,9 +129,7 @@ impl TableBuffer {
             })
             .collect();
         self.rows = 0;
-        RecordBatch::try_new(self.schema.clone(), arrays).map_err(|e| LakeError::Schema {
-            table: self.table.name(),
-            message: e.to_string(),
-        })
+        RecordBatch::try_new(self.schema.clone(), arrays)
+            .map_err(|e| LakeError::Schema { table: self.table.name(), message: e.to_string() })
     }
 }

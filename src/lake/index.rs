@@ -49,19 +49,11 @@ pub fn runs(out: &Path, study: &str) -> Result<Vec<RunRecord>, LakeError> {
 
 /// The runs rows of one part.
 pub fn read_runs_part(path: &Path) -> Result<Vec<RunRecord>, LakeError> {
-    let pq = |e: &dyn std::fmt::Display| LakeError::Parquet {
-        path: path.to_owned(),
-        message: e.to_string(),
-    };
-    let file = File::open(path).map_err(|source| LakeError::Io {
-        op: "open",
-        path: path.to_owned(),
-        source,
-    })?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .map_err(|e| pq(&e))?
-        .build()
-        .map_err(|e| pq(&e))?;
+    let pq = |e: &dyn std::fmt::Display| LakeError::Parquet { path: path.to_owned(), message: e.to_string() };
+    let file =
+        File::open(path).map_err(|source| LakeError::Io { op: "open", path: path.to_owned(), source })?;
+    let reader =
+        ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| pq(&e))?.build().map_err(|e| pq(&e))?;
     let mut rows = Vec::new();
     for batch in reader {
         let batch = batch.map_err(|e| pq(&e))?;
@@ -71,13 +63,8 @@ pub fn read_runs_part(path: &Path) -> Result<Vec<RunRecord>, LakeError> {
                 .and_then(|c| c.as_any().downcast_ref::<StringArray>().cloned())
                 .ok_or_else(|| pq(&format!("no string column {name}")))
         };
-        let (id, st, er, cv, cj) = (
-            col("task_id")?,
-            col("status")?,
-            col("error")?,
-            col("code_version")?,
-            col("config_json")?,
-        );
+        let (id, st, er, cv, cj) =
+            (col("task_id")?, col("status")?, col("error")?, col("code_version")?, col("config_json")?);
         for r in 0..batch.num_rows() {
             rows.push(RunRecord {
                 task_id: id.value(r).to_owned(),

@@ -10,10 +10,7 @@ use super::{LakeError, Table};
 /// hive key `study` taken from the directory names (it equals the `study` column).
 pub fn scan(out: &Path, table: Table) -> Result<LazyFrame, LakeError> {
     let pattern = format!("{}/{}/**/*.parquet", out.display(), table.name());
-    let args = ScanArgsParquet {
-        hive_options: HiveOptions::new_enabled(),
-        ..Default::default()
-    };
+    let args = ScanArgsParquet { hive_options: HiveOptions::new_enabled(), ..Default::default() };
     LazyFrame::scan_parquet(PlRefPath::from(pattern.as_str()), args)
         .map_err(|e| LakeError::Polars(e.to_string()))
 }

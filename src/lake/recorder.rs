@@ -33,10 +33,7 @@ fn i(v: usize) -> Cell {
 impl TaskRecorder {
     /// A recorder for `task`.
     pub fn new(task: &ResolvedTask) -> Self {
-        let buffers = Table::ALL
-            .iter()
-            .map(|&t| (t, TableBuffer::new(t)))
-            .collect();
+        let buffers = Table::ALL.iter().map(|&t| (t, TableBuffer::new(t))).collect();
         Self {
             task_id: task.id.clone(),
             study: task.config.study.clone(),
@@ -58,10 +55,7 @@ impl TaskRecorder {
 
     /// Rows buffered for `table`.
     pub fn rows(&self, table: Table) -> usize {
-        self.buffers
-            .iter()
-            .find(|(t, _)| *t == table)
-            .map_or(0, |(_, b)| b.len())
+        self.buffers.iter().find(|(t, _)| *t == table).map_or(0, |(_, b)| b.len())
     }
 
     /// Write the task's parts under `out`: every non-empty table, then the runs row.
@@ -79,38 +73,22 @@ impl TaskRecorder {
         }
         let config_json = task.config.canonical_json();
         self.push(Table::Runs, runs_row(task, &outcome, wall_s, &config_json));
-        let meta = PartMetadata {
-            study_yaml: study_yaml.to_owned(),
-            task_json: config_json,
-        };
+        let meta = PartMetadata { study_yaml: study_yaml.to_owned(), task_json: config_json };
         let mut written = Vec::new();
         for (table, buffer) in &mut self.buffers {
             if buffer.is_empty() {
                 continue;
             }
             let batch = buffer.finish()?;
-            written.push(write_part(
-                out,
-                *table,
-                &self.study,
-                &self.task_id,
-                &batch,
-                &meta,
-            )?);
+            written.push(write_part(out, *table, &self.study, &self.task_id, &batch, &meta)?);
         }
         Ok(written)
     }
 }
 
-fn runs_row(
-    task: &ResolvedTask,
-    outcome: &TaskOutcome,
-    wall_s: f64,
-    config_json: &str,
-) -> Vec<Cell> {
-    let now = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0.0, |d| d.as_secs_f64());
+fn runs_row(task: &ResolvedTask, outcome: &TaskOutcome, wall_s: f64, config_json: &str) -> Vec<Cell> {
+    let now =
+        std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64());
     let sweep_json = serde_json::to_string(&task.sweep).unwrap_or_else(|_| "{}".to_owned());
     let mut row = vec![
         s(task.config.kind.as_str()),
@@ -124,17 +102,12 @@ fn runs_row(
     ];
     let json = serde_json::to_value(&task.config).unwrap_or_default();
     for p in PARAMS {
-        let v = p
-            .sources
-            .iter()
-            .find_map(|ptr| json.pointer(ptr).filter(|v| !v.is_null()));
+        let v = p.sources.iter().find_map(|ptr| json.pointer(ptr).filter(|v| !v.is_null()));
         row.push(match p.dtype {
             ParamType::Real => Cell::F64(v.and_then(serde_json::Value::as_f64)),
             ParamType::Int => Cell::I64(v.and_then(serde_json::Value::as_i64)),
             ParamType::Bool => Cell::Bool(v.and_then(serde_json::Value::as_bool)),
-            ParamType::Text => {
-                Cell::Str(v.map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned)))
-            }
+            ParamType::Text => Cell::Str(v.map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_owned))),
         });
     }
     row
@@ -149,14 +122,7 @@ impl TaskSink for TaskRecorder {
     fn mode(&mut self, r: ModeRow) {
         self.push(
             Table::Modes,
-            vec![
-                Cell::F64(r.speed_mps),
-                i(r.mode),
-                f(r.freq_hz),
-                f(r.damping_ratio),
-                f(r.real),
-                f(r.imag),
-            ],
+            vec![Cell::F64(r.speed_mps), i(r.mode), f(r.freq_hz), f(r.damping_ratio), f(r.real), f(r.imag)],
         );
     }
 
@@ -164,17 +130,7 @@ impl TaskSink for TaskRecorder {
         for (node, (x, c)) in positions_m.iter().zip(crv).enumerate() {
             self.push(
                 Table::BeamSnapshots,
-                vec![
-                    i(step),
-                    f(t_s),
-                    i(node),
-                    f(x[0]),
-                    f(x[1]),
-                    f(x[2]),
-                    f(c[0]),
-                    f(c[1]),
-                    f(c[2]),
-                ],
+                vec![i(step), f(t_s), i(node), f(x[0]), f(x[1]), f(x[2]), f(c[0]), f(c[1]), f(c[2])],
             );
         }
     }
@@ -195,15 +151,7 @@ impl TaskSink for TaskRecorder {
             let fo = r.force_n_per_m;
             self.push(
                 Table::SpanLoads,
-                vec![
-                    i(step),
-                    f(t_s),
-                    i(r.station),
-                    f(r.y_span_m),
-                    f(fo[0]),
-                    f(fo[1]),
-                    f(fo[2]),
-                ],
+                vec![i(step), f(t_s), i(r.station), f(r.y_span_m), f(fo[0]), f(fo[1]), f(fo[2])],
             );
         }
     }

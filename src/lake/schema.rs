@@ -84,11 +84,8 @@ impl Table {
                 col("imag", Float64, false),
             ],
             Table::BeamSnapshots => {
-                let mut v = vec![
-                    col("step", Int64, false),
-                    col("t_s", Float64, false),
-                    col("node", Int64, false),
-                ];
+                let mut v =
+                    vec![col("step", Int64, false), col("t_s", Float64, false), col("node", Int64, false)];
                 for c in ["x_m", "y_m", "z_m", "psi_x_rad", "psi_y_rad", "psi_z_rad"] {
                     v.push(col(c, Float64, false));
                 }
@@ -130,11 +127,7 @@ impl Table {
                 col("iteration", Int64, false),
                 col("cost", Float64, false),
                 col("max_violation", Float64, false),
-                col(
-                    "x",
-                    List(Arc::new(Field::new("item", Float64, false))),
-                    false,
-                ),
+                col("x", List(Arc::new(Field::new("item", Float64, false))), false),
                 col("grad_norm", Float64, false),
                 col("step_length", Float64, false),
                 col("n_simulations", Int64, false),
@@ -186,16 +179,8 @@ pub struct ParamColumn {
     pub dtype: ParamType,
 }
 
-const fn p(
-    column: &'static str,
-    sources: &'static [&'static str],
-    dtype: ParamType,
-) -> ParamColumn {
-    ParamColumn {
-        column,
-        sources,
-        dtype,
-    }
+const fn p(column: &'static str, sources: &'static [&'static str], dtype: ParamType) -> ParamColumn {
+    ParamColumn { column, sources, dtype }
 }
 
 use ParamType::{Bool as B, Int as I, Real as R, Text as T};
@@ -217,11 +202,7 @@ pub const PARAMS: &[ParamColumn] = &[
     p("elastic_axis", &["/wing/elastic_axis"], R),
     p("mass_axis", &["/wing/mass_axis"], R),
     p("mass_per_length_kg_m", &["/wing/mass_per_length_kg_m"], R),
-    p(
-        "inertia_per_length_kg_m",
-        &["/wing/inertia_per_length_kg_m"],
-        R,
-    ),
+    p("inertia_per_length_kg_m", &["/wing/inertia_per_length_kg_m"], R),
     p("ea_n", &["/wing/ea_n"], R),
     p("ga_n", &["/wing/ga_n"], R),
     p("gj_nm2", &["/wing/gj_nm2"], R),
@@ -229,11 +210,7 @@ pub const PARAMS: &[ParamColumn] = &[
     p("ei_chord_nm2", &["/wing/ei_chord_nm2"], R),
     p("speed_mps", &["/flight/speed_mps"], R),
     p("altitude_m", &["/flight/altitude_m"], R),
-    p(
-        "gravity",
-        &["/flight/gravity", "/loads/gravity", "/modal/gravity"],
-        B,
-    ),
+    p("gravity", &["/flight/gravity", "/loads/gravity", "/modal/gravity"], B),
     p("sideslip", &["/flight/sideslip"], B),
     p("trim_lift_n", &["/flight/trim_lift_n"], R),
     p("pitch_deg", &["/flight/pitch_deg"], R),
@@ -243,11 +220,7 @@ pub const PARAMS: &[ParamColumn] = &[
     p("wake", &["/aero/wake"], T),
     p("duration_s", &["/simulation/duration_s"], R),
     p("dt_s", &["/simulation/dt_s"], R),
-    p(
-        "snapshot_every_steps",
-        &["/simulation/snapshot_every_steps"],
-        I,
-    ),
+    p("snapshot_every_steps", &["/simulation/snapshot_every_steps"], I),
     p("fsi_max_iterations", &["/simulation/fsi_max_iterations"], I),
     p("fsi_tolerance", &["/simulation/fsi_tolerance"], R),
     p("tip_force_x_n", &["/loads/tip_force_n/0"], R),
@@ -268,11 +241,7 @@ pub const PARAMS: &[ParamColumn] = &[
     p("settle_time_s", &["/optimal/settle_time_s"], R),
     p("kappa", &["/optimal/kappa"], R),
     p("aileron_max_deg", &["/optimal/aileron_max_deg"], R),
-    p(
-        "aileron_rate_max_deg_s",
-        &["/optimal/aileron_rate_max_deg_s"],
-        R,
-    ),
+    p("aileron_rate_max_deg_s", &["/optimal/aileron_rate_max_deg_s"], R),
     p("control_points", &["/optimal/control_points"], I),
     p("spline_degree", &["/optimal/spline_degree"], I),
     p("relative_tolerance", &["/optimal/relative_tolerance"], R),
@@ -342,9 +311,7 @@ mod tests {
             flight: Some(flight),
             aero: Some(aero),
             simulation: Some(sim),
-            control: Some(ControlSpec {
-                aileron_deg: vec![[0.0, 1.0]],
-            }),
+            control: Some(ControlSpec { aileron_deg: vec![[0.0, 1.0]] }),
             loads: Some(LoadsSpec::default()),
             modal: Some(ModalSpec::default()),
             flutter: Some(FlutterSpec::default()),
@@ -352,18 +319,11 @@ mod tests {
             newton: Some(NewtonSpec::default()),
         };
         let mut all = Vec::new();
-        leaves(
-            &serde_json::to_value(&cfg).unwrap(),
-            String::new(),
-            &mut all,
-        );
+        leaves(&serde_json::to_value(&cfg).unwrap(), String::new(), &mut all);
         for leaf in &all {
             let covered = PARAMS.iter().any(|p| p.sources.contains(&leaf.as_str()))
                 || NOT_PARAMS.iter().any(|n| leaf.starts_with(n));
-            assert!(
-                covered,
-                "{leaf} is not a runs-table column; add it to PARAMS"
-            );
+            assert!(covered, "{leaf} is not a runs-table column; add it to PARAMS");
         }
         let mut names: Vec<_> = PARAMS.iter().map(|p| p.column).collect();
         names.sort();

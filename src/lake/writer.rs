@@ -52,34 +52,19 @@ pub fn write_part(
         let _ = fs::remove_file(&tmp);
         return Err(e);
     }
-    fs::rename(&tmp, &path).map_err(|source| LakeError::Io {
-        op: "rename",
-        path: path.clone(),
-        source,
-    })?;
+    fs::rename(&tmp, &path).map_err(|source| LakeError::Io { op: "rename", path: path.clone(), source })?;
     Ok(path)
 }
 
-fn write_file(
-    tmp: &Path,
-    table: Table,
-    batch: &RecordBatch,
-    meta: &PartMetadata,
-) -> Result<(), LakeError> {
+fn write_file(tmp: &Path, table: Table, batch: &RecordBatch, meta: &PartMetadata) -> Result<(), LakeError> {
     let pq = |e: parquet::errors::ParquetError| LakeError::Parquet {
         path: tmp.to_owned(),
         message: e.to_string(),
     };
-    let file = File::create(tmp).map_err(|source| LakeError::Io {
-        op: "create",
-        path: tmp.to_owned(),
-        source,
-    })?;
+    let file =
+        File::create(tmp).map_err(|source| LakeError::Io { op: "create", path: tmp.to_owned(), source })?;
     let kv = vec![
-        KeyValue::new(
-            KEY_VERSION.to_owned(),
-            crate::study::SOLVER_VERSION.to_owned(),
-        ),
+        KeyValue::new(KEY_VERSION.to_owned(), crate::study::SOLVER_VERSION.to_owned()),
         KeyValue::new(KEY_TABLE.to_owned(), table.name().to_owned()),
         KeyValue::new(KEY_STUDY_YAML.to_owned(), meta.study_yaml.clone()),
         KeyValue::new(KEY_TASK_JSON.to_owned(), meta.task_json.clone()),
@@ -91,20 +76,13 @@ fn write_file(
     let mut writer = ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(pq)?;
     writer.write(batch).map_err(pq)?;
     let file = writer.into_inner().map_err(pq)?;
-    file.sync_all().map_err(|source| LakeError::Io {
-        op: "sync",
-        path: tmp.to_owned(),
-        source,
-    })?;
+    file.sync_all().map_err(|source| LakeError::Io { op: "sync", path: tmp.to_owned(), source })?;
     Ok(())
 }
 
 /// Hidden temporary name, unique per process: `.part-<task_id>.parquet.<pid>.tmp`.
 fn temp_path(dir: &Path, task_id: &str) -> PathBuf {
-    dir.join(format!(
-        ".part-{task_id}.parquet.{}.tmp",
-        std::process::id()
-    ))
+    dir.join(format!(".part-{task_id}.parquet.{}.tmp", std::process::id()))
 }
 
 /// Remove leftover temporary files of `task_id` (from a killed run) in every table.

@@ -32,11 +32,7 @@ impl FieldPath {
 
     /// Parse a dotted path (`wing.aileron.span_end`); no indices.
     pub fn dotted(path: &str) -> Self {
-        Self(
-            path.split('.')
-                .map(|s| Segment::Key(s.to_owned()))
-                .collect(),
-        )
+        Self(path.split('.').map(|s| Segment::Key(s.to_owned())).collect())
     }
 
     /// This path extended by a key.
@@ -81,9 +77,7 @@ impl fmt::Display for FieldPath {
         }
         for (i, seg) in self.0.iter().enumerate() {
             match seg {
-                Segment::Key(k) if k.contains('.') => {
-                    write!(f, "{}\"{k}\"", if i > 0 { "." } else { "" })?
-                }
+                Segment::Key(k) if k.contains('.') => write!(f, "{}\"{k}\"", if i > 0 { "." } else { "" })?,
                 Segment::Key(k) => write!(f, "{}{k}", if i > 0 { "." } else { "" })?,
                 Segment::Index(n) => write!(f, "[{n}]")?,
             }
@@ -108,17 +102,12 @@ pub fn locate(text: &str, path: &FieldPath) -> Option<Position> {
     let mut best = None;
     // Try the full path first, then shorter prefixes (a field left at its default is absent).
     for len in (0..=path.0.len()).rev() {
-        let seed = Locator {
-            path: &path.0[..len],
-        };
+        let seed = Locator { path: &path.0[..len] };
         let de = serde_yaml::Deserializer::from_str(text);
         match seed.deserialize(de) {
             Err(err) if err.to_string().contains(FOUND) => {
                 if let Some(loc) = err.location() {
-                    best = Some(Position {
-                        line: loc.line(),
-                        column: loc.column(),
-                    });
+                    best = Some(Position { line: loc.line(), column: loc.column() });
                     break;
                 }
             }
@@ -237,15 +226,10 @@ mod tests {
         let p = locate(DOC, &FieldPath::dotted("wing.aileron.span_end")).unwrap();
         assert_eq!(p.line, 4);
         assert_eq!(p.column, 41);
-        let path = FieldPath::dotted("sweep.product")
-            .key("wing.stiffness_factor")
-            .index(1);
+        let path = FieldPath::dotted("sweep.product").key("wing.stiffness_factor").index(1);
         let p = locate(DOC, &path).unwrap();
         assert_eq!((p.line, p.column), (7, 34));
-        assert_eq!(
-            path.to_string(),
-            "sweep.product.\"wing.stiffness_factor\"[1]"
-        );
+        assert_eq!(path.to_string(), "sweep.product.\"wing.stiffness_factor\"[1]");
     }
 
     #[test]

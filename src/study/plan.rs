@@ -26,26 +26,16 @@ impl Shard {
 
     /// Parse `I/N` (0-based I).
     pub fn parse(s: &str) -> Result<Self, String> {
-        let (i, n) = s
-            .split_once('/')
-            .ok_or_else(|| format!("expected I/N (e.g. 0/4), found {s:?}"))?;
-        let index: usize = i
-            .trim()
-            .parse()
-            .map_err(|_| format!("shard index {i:?} is not a number"))?;
-        let count: usize = n
-            .trim()
-            .parse()
-            .map_err(|_| format!("shard count {n:?} is not a number"))?;
+        let (i, n) = s.split_once('/').ok_or_else(|| format!("expected I/N (e.g. 0/4), found {s:?}"))?;
+        let index: usize = i.trim().parse().map_err(|_| format!("shard index {i:?} is not a number"))?;
+        let count: usize = n.trim().parse().map_err(|_| format!("shard count {n:?} is not a number"))?;
         Self::new(index, count)
     }
 
     /// Checked constructor.
     pub fn new(index: usize, count: usize) -> Result<Self, String> {
         if count == 0 || index >= count {
-            return Err(format!(
-                "expected a shard index in 0..{count}, found {index}"
-            ));
+            return Err(format!("expected a shard index in 0..{count}, found {index}"));
         }
         Ok(Self { index, count })
     }
@@ -65,21 +55,15 @@ impl Shard {
         let num = |name: &str| -> Result<Option<usize>, String> {
             match env(name) {
                 None => Ok(None),
-                Some(v) => v
-                    .trim()
-                    .parse()
-                    .map(Some)
-                    .map_err(|_| format!("{name}={v:?} is not a number")),
+                Some(v) => v.trim().parse().map(Some).map_err(|_| format!("{name}={v:?} is not a number")),
             }
         };
         if let Some(id) = num("SLURM_ARRAY_TASK_ID")? {
             let min = num("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
-            let count = shard_count.or(num("SLURM_ARRAY_TASK_COUNT")?).ok_or(
-                "SLURM_ARRAY_TASK_ID is set but neither --shard-count nor SLURM_ARRAY_TASK_COUNT",
-            )?;
-            let index = id
-                .checked_sub(min)
-                .ok_or("SLURM_ARRAY_TASK_ID below SLURM_ARRAY_TASK_MIN")?;
+            let count = shard_count
+                .or(num("SLURM_ARRAY_TASK_COUNT")?)
+                .ok_or("SLURM_ARRAY_TASK_ID is set but neither --shard-count nor SLURM_ARRAY_TASK_COUNT")?;
+            let index = id.checked_sub(min).ok_or("SLURM_ARRAY_TASK_ID below SLURM_ARRAY_TASK_MIN")?;
             return Self::new(index, count);
         }
         if let Some(index) = num("JOB_COMPLETION_INDEX")? {
@@ -88,10 +72,9 @@ impl Shard {
             return Self::new(index, count);
         }
         match shard_count {
-            Some(_) => Err(
-                "--shard-count needs --shard, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX"
-                    .to_owned(),
-            ),
+            Some(_) => {
+                Err("--shard-count needs --shard, SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX".to_owned())
+            }
             None => Ok(Self::ALL),
         }
     }
@@ -112,13 +95,7 @@ pub fn shard_of(tasks: &[ResolvedTask], count: usize) -> Vec<usize> {
 /// The tasks of `shard`, in plan order.
 pub fn select<'a>(study: &'a Study, shard: Shard) -> Vec<&'a ResolvedTask> {
     let of = shard_of(&study.tasks, shard.count);
-    study
-        .tasks
-        .iter()
-        .zip(of)
-        .filter(|(_, s)| *s == shard.index)
-        .map(|(t, _)| t)
-        .collect()
+    study.tasks.iter().zip(of).filter(|(_, s)| *s == shard.index).map(|(t, _)| t).collect()
 }
 
 /// State of a task in the lake.
@@ -154,16 +131,10 @@ pub struct Explained {
 }
 
 /// Explain every task of `study` against the lake at `out`.
-pub fn explain(
-    study: &Study,
-    out: &Path,
-    shard_count: usize,
-) -> Result<Vec<Explained>, StudyError> {
+pub fn explain(study: &Study, out: &Path, shard_count: usize) -> Result<Vec<Explained>, StudyError> {
     let records = index::runs(out, &study.spec.study)?;
-    let by_id: HashMap<&str, &RunRecord> =
-        records.iter().map(|r| (r.task_id.as_str(), r)).collect();
-    let planned: std::collections::HashSet<&str> =
-        study.tasks.iter().map(|t| t.id.as_str()).collect();
+    let by_id: HashMap<&str, &RunRecord> = records.iter().map(|r| (r.task_id.as_str(), r)).collect();
+    let planned: std::collections::HashSet<&str> = study.tasks.iter().map(|t| t.id.as_str()).collect();
     let shards = shard_of(&study.tasks, shard_count);
     let mut rows = Vec::new();
     for (task, shard) in study.tasks.iter().zip(shards) {
@@ -200,10 +171,7 @@ fn stale_match<'a>(
     planned: &std::collections::HashSet<&str>,
 ) -> Option<(&'a RunRecord, String)> {
     let mine = serde_json::to_value(&task.config).ok()?;
-    for r in records
-        .iter()
-        .filter(|r| !planned.contains(r.task_id.as_str()))
-    {
+    for r in records.iter().filter(|r| !planned.contains(r.task_id.as_str())) {
         let Ok(theirs) = serde_json::from_str::<serde_json::Value>(&r.config_json) else {
             continue;
         };
@@ -239,11 +207,7 @@ fn diff(old: &serde_json::Value, new: &serde_json::Value, at: String, out: &mut 
             keys.sort();
             keys.dedup();
             for k in keys {
-                let p = if at.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{at}.{k}")
-                };
+                let p = if at.is_empty() { k.clone() } else { format!("{at}.{k}") };
                 let null = serde_json::Value::Null;
                 diff(a.get(k).unwrap_or(&null), b.get(k).unwrap_or(&null), p, out);
             }
@@ -257,18 +221,9 @@ fn diff(old: &serde_json::Value, new: &serde_json::Value, at: String, out: &mut 
 pub fn table(study: &Study, shard_count: usize) -> String {
     let shards = shard_of(&study.tasks, shard_count);
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "study {} ({}): {} tasks",
-        study.spec.study,
-        study.spec.kind.as_str(),
-        study.tasks.len()
-    );
-    let _ = writeln!(
-        s,
-        "{:>5}  {:<16}  {:>5}  parameters",
-        "index", "task_id", "shard"
-    );
+    let _ =
+        writeln!(s, "study {} ({}): {} tasks", study.spec.study, study.spec.kind.as_str(), study.tasks.len());
+    let _ = writeln!(s, "{:>5}  {:<16}  {:>5}  parameters", "index", "task_id", "shard");
     for (t, sh) in study.tasks.iter().zip(shards) {
         let _ = writeln!(s, "{:>5}  {:<16}  {:>5}  {}", t.index, t.id, sh, t.label());
     }

@@ -30,10 +30,8 @@ const UNSWEEPABLE: [&str; 4] = ["study", "kind", "description", "sweep"];
 
 /// Read and resolve a study file.
 pub fn load(file: &Path) -> Result<Study, StudyError> {
-    let text = std::fs::read_to_string(file).map_err(|source| StudyError::Read {
-        path: file.to_owned(),
-        source,
-    })?;
+    let text =
+        std::fs::read_to_string(file).map_err(|source| StudyError::Read { path: file.to_owned(), source })?;
     from_text(file, &text)
 }
 
@@ -49,14 +47,10 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
     let spec: StudySpec = match serde_yaml::from_str(text) {
         Ok(s) => s,
         Err(err) => {
-            let position = err.location().map(|l| super::locate::Position {
-                line: l.line(),
-                column: l.column(),
-            });
+            let position =
+                err.location().map(|l| super::locate::Position { line: l.line(), column: l.column() });
             let (path, message) = split_yaml_message(&err.to_string());
-            return Err(StudyError::Invalid {
-                diagnostics: vec![diag(path, position, message)],
-            });
+            return Err(StudyError::Invalid { diagnostics: vec![diag(path, position, message)] });
         }
     };
     let doc: Value = serde_yaml::from_str(text).map_err(|e| StudyError::Invalid {
@@ -80,15 +74,8 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
         for (key, values) in entries {
             let at = FieldPath::dotted("sweep").key(group).key(key);
             let target = FieldPath::dotted(key);
-            if let Some(first) = UNSWEEPABLE
-                .iter()
-                .find(|u| key == *u || key.starts_with(&format!("{u}.")))
-            {
-                push!(
-                    at.clone(),
-                    &at,
-                    format!("`{first}` identifies the study and cannot be swept")
-                );
+            if let Some(first) = UNSWEEPABLE.iter().find(|u| key == *u || key.starts_with(&format!("{u}."))) {
+                push!(at.clone(), &at, format!("`{first}` identifies the study and cannot be swept"));
                 continue;
             }
             if let Err(msg) = schema_has_path(&schema, key) {
@@ -104,22 +91,12 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
                 continue;
             }
             if values.is_empty() {
-                push!(
-                    at.clone(),
-                    &at,
-                    "expected a non-empty list of values".to_owned()
-                );
+                push!(at.clone(), &at, "expected a non-empty list of values".to_owned());
                 continue;
             }
             if group == "zip" {
                 if let Some(n) = zip_len.filter(|n| *n != values.len()) {
-                    let first = spec
-                        .sweep
-                        .zip
-                        .keys()
-                        .next()
-                        .map(String::as_str)
-                        .unwrap_or("");
+                    let first = spec.sweep.zip.keys().next().map(String::as_str).unwrap_or("");
                     push!(
                         at.clone(),
                         &at,
@@ -140,29 +117,17 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
                     break;
                 }
                 if let Err(e) = serde_json::from_value::<StudySpec>(d) {
-                    push!(
-                        at.index(i),
-                        &at.index(i),
-                        format!("value {v} for `{key}`: {e}")
-                    );
+                    push!(at.index(i), &at.index(i), format!("value {v} for `{key}`: {e}"));
                     ok = false;
                 }
             }
             if ok {
-                axes.push(Axis {
-                    group,
-                    key: key.clone(),
-                    target,
-                    at,
-                    values: values.clone(),
-                });
+                axes.push(Axis { group, key: key.clone(), target, at, values: values.clone() });
             }
         }
     }
     if !diagnostics.is_empty() {
-        return Err(StudyError::Invalid {
-            diagnostics: sorted(diagnostics),
-        });
+        return Err(StudyError::Invalid { diagnostics: sorted(diagnostics) });
     }
 
     // 3. Every grid point: apply, parse, validate, resolve.
@@ -190,9 +155,7 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
         let issues = validate(&spec_i);
         for issue in issues.0 {
             // A swept field points at its value in the sweep list.
-            let from_sweep = point
-                .iter()
-                .find(|(axis, _)| issue.path.starts_with(&axes[*axis].target));
+            let from_sweep = point.iter().find(|(axis, _)| issue.path.starts_with(&axes[*axis].target));
             match from_sweep {
                 Some(&(axis, i)) => {
                     let a = &axes[axis];
@@ -200,34 +163,19 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
                     push!(
                         issue.path.clone(),
                         &at,
-                        format!(
-                            "{} (value {} from sweep.{})",
-                            issue.message, a.values[i], a.group
-                        )
+                        format!("{} (value {} from sweep.{})", issue.message, a.values[i], a.group)
                     );
                 }
                 None => push!(issue.path.clone(), &issue.path, issue.message),
             }
         }
         let config = resolve(&spec_i);
-        tasks.push(ResolvedTask {
-            id: config.task_id(),
-            index,
-            sweep,
-            config,
-        });
+        tasks.push(ResolvedTask { id: config.task_id(), index, sweep, config });
     }
     if !diagnostics.is_empty() {
-        return Err(StudyError::Invalid {
-            diagnostics: sorted(diagnostics),
-        });
+        return Err(StudyError::Invalid { diagnostics: sorted(diagnostics) });
     }
-    Ok(Study {
-        file: file.to_owned(),
-        text: text.to_owned(),
-        spec,
-        tasks,
-    })
+    Ok(Study { file: file.to_owned(), text: text.to_owned(), spec, tasks })
 }
 
 /// One swept path.
@@ -243,11 +191,7 @@ struct Axis {
 /// zip axes advancing together innermost.
 fn grid(axes: &[Axis]) -> Vec<Vec<(usize, usize)>> {
     let mut points: Vec<Vec<(usize, usize)>> = vec![Vec::new()];
-    for (ai, a) in axes
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| a.group == "product")
-    {
+    for (ai, a) in axes.iter().enumerate().filter(|(_, a)| a.group == "product") {
         points = points
             .into_iter()
             .flat_map(|p| {
@@ -259,12 +203,7 @@ fn grid(axes: &[Axis]) -> Vec<Vec<(usize, usize)>> {
             })
             .collect();
     }
-    let zip: Vec<usize> = axes
-        .iter()
-        .enumerate()
-        .filter(|(_, a)| a.group == "zip")
-        .map(|(i, _)| i)
-        .collect();
+    let zip: Vec<usize> = axes.iter().enumerate().filter(|(_, a)| a.group == "zip").map(|(i, _)| i).collect();
     if let Some(&z0) = zip.first() {
         let n = axes[z0].values.len();
         points = points
@@ -332,10 +271,7 @@ fn set_path(doc: &mut Value, path: &str, value: Value) -> Result<(), String> {
             *node = Value::Object(Default::default());
         }
         let Value::Object(map) = node else {
-            return Err(format!(
-                "`{}` is not a mapping, so `{path}` cannot be set",
-                keys[..i].join(".")
-            ));
+            return Err(format!("`{}` is not a mapping, so `{path}` cannot be set", keys[..i].join(".")));
         };
         if i + 1 == keys.len() {
             map.insert((*key).to_owned(), value);
@@ -421,9 +357,6 @@ fn parse_yaml_path(s: &str) -> FieldPath {
 }
 
 fn sorted(mut d: Vec<Diagnostic>) -> Vec<Diagnostic> {
-    d.sort_by_key(|x| {
-        x.position
-            .map_or((usize::MAX, usize::MAX), |p| (p.line, p.column))
-    });
+    d.sort_by_key(|x| x.position.map_or((usize::MAX, usize::MAX), |p| (p.line, p.column)));
     d
 }

@@ -105,17 +105,12 @@ pub fn run(study: &Study, opts: &RunOptions) -> Result<RunSummary, lake::LakeErr
 }
 
 /// Run the tasks of `opts.shard` with `execute`.
-pub fn run_with(
-    study: &Study,
-    opts: &RunOptions,
-    execute: &Executor,
-) -> Result<RunSummary, lake::LakeError> {
+pub fn run_with(study: &Study, opts: &RunOptions, execute: &Executor) -> Result<RunSummary, lake::LakeError> {
     let tasks = select(study, opts.shard);
-    let recorded: HashMap<String, lake::index::RunRecord> =
-        lake::index::runs(&opts.out, &study.spec.study)?
-            .into_iter()
-            .map(|r| (r.task_id.clone(), r))
-            .collect();
+    let recorded: HashMap<String, lake::index::RunRecord> = lake::index::runs(&opts.out, &study.spec.study)?
+        .into_iter()
+        .map(|r| (r.task_id.clone(), r))
+        .collect();
     let mut reports: Vec<Option<TaskReport>> = vec![None; tasks.len()];
     let mut pending = Vec::new();
     for (slot, task) in tasks.iter().enumerate() {
@@ -154,10 +149,8 @@ pub fn run_with(
         let multi = MultiProgress::new();
         let overall = multi.add(ProgressBar::new(pending.len() as u64));
         overall.set_style(
-            ProgressStyle::with_template(
-                "{prefix} [{bar:30}] {pos}/{len} tasks, {elapsed} (eta {eta})",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} tasks, {elapsed} (eta {eta})")
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
         );
         overall.set_prefix(study.spec.study.clone());
         (multi, overall)
@@ -202,11 +195,7 @@ pub fn run_with(
                         report.status,
                         report.wall_s,
                         task.label(),
-                        report
-                            .reason
-                            .as_deref()
-                            .map(|r| format!("  ({r})"))
-                            .unwrap_or_default()
+                        report.reason.as_deref().map(|r| format!("  ({r})")).unwrap_or_default()
                     );
                 }
                 (slot, report)
@@ -219,9 +208,7 @@ pub fn run_with(
     for (slot, r) in results {
         reports[slot] = Some(r);
     }
-    Ok(RunSummary {
-        tasks: reports.into_iter().flatten().collect(),
-    })
+    Ok(RunSummary { tasks: reports.into_iter().flatten().collect() })
 }
 
 /// Progress of one task on its indicatif bar.
@@ -269,18 +256,8 @@ fn run_one(
     };
     let wall_s = start.elapsed().as_secs_f64();
     let (status, reason) = match recorder.finish(&opts.out, task, &outcome, wall_s, &study.text) {
-        Ok(_) => (
-            outcome.status().to_owned(),
-            outcome.reason().map(str::to_owned),
-        ),
+        Ok(_) => (outcome.status().to_owned(), outcome.reason().map(str::to_owned)),
         Err(e) => ("failed".to_owned(), Some(format!("not recorded: {e}"))),
     };
-    TaskReport {
-        task_id: task.id.clone(),
-        index: task.index,
-        status,
-        reason,
-        skipped: false,
-        wall_s,
-    }
+    TaskReport { task_id: task.id.clone(), index: task.index, status, reason, skipped: false, wall_s }
 }

@@ -22,12 +22,7 @@ pub struct ModeRow {
 
 impl ModeRow {
     /// A mode from frequency and damping ratio: λ = −ζω ± iω√(1−ζ²), ω = 2π f.
-    pub fn from_frequency(
-        speed_mps: Option<f64>,
-        mode: usize,
-        freq_hz: f64,
-        damping_ratio: f64,
-    ) -> Self {
+    pub fn from_frequency(speed_mps: Option<f64>, mode: usize, freq_hz: f64, damping_ratio: f64) -> Self {
         let omega = 2.0 * std::f64::consts::PI * freq_hz;
         let z = damping_ratio;
         Self {

@@ -186,11 +186,7 @@ pub struct AileronSpec {
 
 impl Default for AileronSpec {
     fn default() -> Self {
-        Self {
-            span_start: 0.75,
-            span_end: 1.0,
-            chord_fraction: 0.25,
-        }
+        Self { span_start: 0.75, span_end: 1.0, chord_fraction: 0.25 }
     }
 }
 
@@ -264,12 +260,7 @@ pub struct AeroSpec {
 
 impl Default for AeroSpec {
     fn default() -> Self {
-        Self {
-            chordwise_panels: 4,
-            spanwise_panels: None,
-            wake_chords: 25.0,
-            wake: WakeModel::Free,
-        }
+        Self { chordwise_panels: 4, spanwise_panels: None, wake_chords: 25.0, wake: WakeModel::Free }
     }
 }
 
@@ -362,11 +353,7 @@ pub struct ModalSpec {
 
 impl Default for ModalSpec {
     fn default() -> Self {
-        Self {
-            modes: default_modes(),
-            about: ModalAbout::Undeformed,
-            gravity: false,
-        }
+        Self { modes: default_modes(), about: ModalAbout::Undeformed, gravity: false }
     }
 }
 
@@ -390,12 +377,7 @@ pub struct FlutterSpec {
 
 impl Default for FlutterSpec {
     fn default() -> Self {
-        Self {
-            speed_start_mps: 10.0,
-            speed_end_mps: 40.0,
-            speed_steps: 31,
-            modes: 10,
-        }
+        Self { speed_start_mps: 10.0, speed_end_mps: 40.0, speed_steps: 31, modes: 10 }
     }
 }
 
@@ -484,11 +466,7 @@ pub struct NewtonSpec {
 
 impl Default for NewtonSpec {
     fn default() -> Self {
-        Self {
-            max_iterations: 50,
-            tolerance: 1e-9,
-            load_steps: 1,
-        }
+        Self { max_iterations: 50, tolerance: 1e-9, load_steps: 1 }
     }
 }
 

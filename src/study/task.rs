@@ -93,11 +93,7 @@ impl ResolvedTask {
         if self.sweep.is_empty() {
             return "(no sweep)".to_owned();
         }
-        self.sweep
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect::<Vec<_>>()
-            .join(" ")
+        self.sweep.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" ")
     }
 }
 

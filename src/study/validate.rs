@@ -20,27 +20,18 @@ pub struct Issues(pub Vec<Issue>);
 impl Issues {
     /// Record an issue at `path`.
     pub fn push(&mut self, path: FieldPath, message: impl Into<String>) {
-        self.0.push(Issue {
-            path,
-            message: message.into(),
-        });
+        self.0.push(Issue { path, message: message.into() });
     }
 
     fn positive(&mut self, at: &FieldPath, field: &str, v: f64) {
         if !(v.is_finite() && v > 0.0) {
-            self.push(
-                at.key(field),
-                format!("expected a positive number, found {v}"),
-            );
+            self.push(at.key(field), format!("expected a positive number, found {v}"));
         }
     }
 
     fn within(&mut self, at: &FieldPath, field: &str, v: f64, lo: f64, hi: f64) {
         if !(v.is_finite() && v >= lo && v <= hi) {
-            self.push(
-                at.key(field),
-                format!("expected a number in [{lo}, {hi}], found {v}"),
-            );
+            self.push(at.key(field), format!("expected a number in [{lo}, {hi}], found {v}"));
         }
     }
 
@@ -52,10 +43,7 @@ impl Issues {
 
     fn at_least(&mut self, at: &FieldPath, field: &str, v: usize, min: usize) {
         if v < min {
-            self.push(
-                at.key(field),
-                format!("expected an integer ≥ {min}, found {v}"),
-            );
+            self.push(at.key(field), format!("expected an integer ≥ {min}, found {v}"));
         }
     }
 }
@@ -72,26 +60,14 @@ pub enum Usage {
 }
 
 /// The sections of a study file other than `wing` (always required) and `sweep`.
-pub const SECTIONS: [&str; 9] = [
-    "flight",
-    "aero",
-    "simulation",
-    "control",
-    "loads",
-    "modal",
-    "flutter",
-    "optimal",
-    "newton",
-];
+pub const SECTIONS: [&str; 9] =
+    ["flight", "aero", "simulation", "control", "loads", "modal", "flutter", "optimal", "newton"];
 
 /// How `kind` uses `section` (one of [`SECTIONS`]).
 pub fn usage(kind: AnalysisKind, section: &str) -> Usage {
     use AnalysisKind::*;
     use Usage::*;
-    let aero_kind = matches!(
-        kind,
-        StaticAeroelastic | Trim | Flutter | Manoeuvre | OptimalControl
-    );
+    let aero_kind = matches!(kind, StaticAeroelastic | Trim | Flutter | Manoeuvre | OptimalControl);
     match section {
         "newton" => Optional,
         "flight" if kind == Trim => Required,
@@ -138,10 +114,7 @@ pub fn validate(spec: &StudySpec) -> Issues {
             ),
             (Usage::Unused, true) => is.push(
                 root.key(section),
-                format!(
-                    "section `{section}` is not used by kind `{}`; remove it",
-                    spec.kind.as_str()
-                ),
+                format!("section `{section}` is not used by kind `{}`; remove it", spec.kind.as_str()),
             ),
             _ => {}
         }
@@ -168,10 +141,7 @@ pub fn validate(spec: &StudySpec) -> Issues {
             if dt.is_finite() && dt >= s.duration_s {
                 is.push(
                     at.key("dt_s"),
-                    format!(
-                        "expected a time step below duration_s = {}, found {dt}",
-                        s.duration_s
-                    ),
+                    format!("expected a time step below duration_s = {}, found {dt}", s.duration_s),
                 );
             }
         }
@@ -250,10 +220,7 @@ fn wing(is: &mut Issues, at: &FieldPath, w: &WingSpec) {
     if !(w.aileron.chord_fraction > 0.0 && w.aileron.chord_fraction <= 1.0) {
         is.push(
             a.key("chord_fraction"),
-            format!(
-                "expected a number in (0, 1], found {}",
-                w.aileron.chord_fraction
-            ),
+            format!("expected a number in (0, 1], found {}", w.aileron.chord_fraction),
         );
     }
     let custom = [
@@ -271,10 +238,8 @@ fn wing(is: &mut Issues, at: &FieldPath, w: &WingSpec) {
     ];
     for (name, value) in custom {
         match (w.preset, value) {
-            (WingPreset::Hale, Some(_)) => is.push(
-                at.key(name),
-                "only a custom wing takes this field; set `preset: custom` or remove it",
-            ),
+            (WingPreset::Hale, Some(_)) => is
+                .push(at.key(name), "only a custom wing takes this field; set `preset: custom` or remove it"),
             (WingPreset::Custom, None) => is.push(at.key(name), "a custom wing needs this field"),
             (WingPreset::Custom, Some(v)) if name == "elastic_axis" || name == "mass_axis" => {
                 is.within(at, name, v, 0.0, 1.0)
@@ -295,47 +260,29 @@ fn flight(is: &mut Issues, at: &FieldPath, f: &FlightSpec, kind: AnalysisKind) {
         is.within(at, "pitch_deg", p, -30.0, 30.0);
     }
     if f.trim_lift_n.is_some() && f.pitch_deg.is_some() {
-        is.push(
-            at.key("pitch_deg"),
-            "expected either trim_lift_n or pitch_deg, not both",
-        );
+        is.push(at.key("pitch_deg"), "expected either trim_lift_n or pitch_deg, not both");
     }
     if kind == AnalysisKind::Trim && f.trim_lift_n.is_none() {
-        is.push(
-            at.key("trim_lift_n"),
-            "kind `trim` needs the lift to trim for (trim_lift_n, N)",
-        );
+        is.push(at.key("trim_lift_n"), "kind `trim` needs the lift to trim for (trim_lift_n, N)");
     }
 }
 
 fn control(is: &mut Issues, at: &FieldPath, c: &ControlSpec, kind: AnalysisKind) {
     let path = at.key("aileron_deg");
     if kind == AnalysisKind::Manoeuvre && c.aileron_deg.is_empty() {
-        is.push(
-            path.clone(),
-            "expected at least one (t_s, deflection_deg) breakpoint",
-        );
+        is.push(path.clone(), "expected at least one (t_s, deflection_deg) breakpoint");
     }
     for (i, [t, b]) in c.aileron_deg.iter().enumerate() {
         if !(t.is_finite() && *t >= 0.0) {
-            is.push(
-                path.index(i).index(0),
-                format!("expected a time ≥ 0 s, found {t}"),
-            );
+            is.push(path.index(i).index(0), format!("expected a time ≥ 0 s, found {t}"));
         }
         if !(b.is_finite() && b.abs() <= 30.0) {
-            is.push(
-                path.index(i).index(1),
-                format!("expected a deflection in [-30, 30] deg, found {b}"),
-            );
+            is.push(path.index(i).index(1), format!("expected a deflection in [-30, 30] deg, found {b}"));
         }
         if i > 0 && *t <= c.aileron_deg[i - 1][0] {
             is.push(
                 path.index(i).index(0),
-                format!(
-                    "expected times strictly increasing, found {t} after {}",
-                    c.aileron_deg[i - 1][0]
-                ),
+                format!("expected times strictly increasing, found {t} after {}", c.aileron_deg[i - 1][0]),
             );
         }
     }
@@ -349,10 +296,7 @@ fn optimal(is: &mut Issues, at: &FieldPath, o: &OptimalSpec) {
     is.positive(at, "aileron_max_deg", o.aileron_max_deg);
     is.positive(at, "aileron_rate_max_deg_s", o.aileron_rate_max_deg_s);
     if !(1..=5).contains(&o.spline_degree) {
-        is.push(
-            at.key("spline_degree"),
-            format!("expected an integer in [1, 5], found {}", o.spline_degree),
-        );
+        is.push(at.key("spline_degree"), format!("expected an integer in [1, 5], found {}", o.spline_degree));
     }
     is.at_least(at, "control_points", o.control_points, o.spline_degree + 1);
     is.positive(at, "relative_tolerance", o.relative_tolerance);

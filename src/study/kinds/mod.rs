@@ -17,11 +17,7 @@ pub const NOT_IMPLEMENTED: &str = "analysis kind not yet implemented";
 ///
 /// Threads: the runner runs tasks in parallel (one level of rayon parallelism), so an adapter
 /// must run its solver single-threaded (e.g. `faer::Par::Seq`).
-pub fn execute(
-    task: &ResolvedTask,
-    sink: &mut dyn TaskSink,
-    progress: &dyn Progress,
-) -> TaskOutcome {
+pub fn execute(task: &ResolvedTask, sink: &mut dyn TaskSink, progress: &dyn Progress) -> TaskOutcome {
     match task.config.kind {
         AnalysisKind::Modal => modal::run(&task.config, sink, progress),
         AnalysisKind::StructuralStatic => structural_static::run(&task.config, sink, progress),

@@ -11,11 +11,7 @@ use crate::study::task::TaskConfig;
 pub const BEAM_NOT_AVAILABLE: &str = "beam solver not yet available";
 
 /// Run a modal task.
-pub fn run(
-    _config: &TaskConfig,
-    _sink: &mut dyn TaskSink,
-    _progress: &dyn Progress,
-) -> TaskOutcome {
+pub fn run(_config: &TaskConfig, _sink: &mut dyn TaskSink, _progress: &dyn Progress) -> TaskOutcome {
     TaskOutcome::Failed(BEAM_NOT_AVAILABLE.to_owned())
 }
 

@@ -8,11 +8,7 @@ use crate::study::sink::{Progress, TaskOutcome, TaskSink};
 use crate::study::task::TaskConfig;
 
 /// Run a structural static task.
-pub fn run(
-    _config: &TaskConfig,
-    _sink: &mut dyn TaskSink,
-    _progress: &dyn Progress,
-) -> TaskOutcome {
+pub fn run(_config: &TaskConfig, _sink: &mut dyn TaskSink, _progress: &dyn Progress) -> TaskOutcome {
     TaskOutcome::Failed(super::modal::BEAM_NOT_AVAILABLE.to_owned())
 }
 
