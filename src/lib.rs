@@ -15,6 +15,7 @@ pub mod beam;
 pub mod bench;
 pub mod cli;
 pub mod lake;
+pub mod manoeuvre;
 pub mod math;
 pub mod study;
 pub mod uvlm;

@@ -2,10 +2,12 @@
 //! displacement transfer, the static aeroelastic equilibrium and trim (the paper's Sec. III.A
 //! and Fig. 2).
 
+pub mod dynamics;
 pub mod model;
 pub mod statics;
 pub mod trim;
 
+pub use dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus};
 pub use model::{AeroelasticModel, AileronLayout, Side};
 pub use statics::{
     FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic,

@@ -86,6 +86,10 @@ pub struct UvlmSettings {
     /// Length of the frozen wake of the steady solution, as a multiple of the lattice's
     /// largest dimension (–). Default 1000.
     pub steady_wake_factor: f64,
+    /// Length of the frozen wake of the steady solution (m), overriding
+    /// `steady_wake_factor`: the wake of an unsteady run started from the steady one, so that
+    /// the start is in equilibrium. Default `None`.
+    pub steady_wake_length: Option<f64>,
     /// Run the Biot–Savart kernel on the rayon pool. Default true.
     pub parallel: bool,
     /// Biot–Savart block kernel. Default [`biot_savart::Kernel::Refined`].
@@ -99,6 +103,7 @@ impl Default for UvlmSettings {
             core_radius: 1e-4,
             free_wake: false,
             steady_wake_factor: 1000.0,
+            steady_wake_length: None,
             parallel: true,
             kernel: biot_savart::Kernel::Refined,
         }

@@ -43,7 +43,9 @@ pub fn solve_steady(
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
-    let length = settings.steady_wake_factor * (hi - lo).norm().max(f64::MIN_POSITIVE);
+    let length = settings
+        .steady_wake_length
+        .unwrap_or_else(|| settings.steady_wake_factor * (hi - lo).norm().max(f64::MIN_POSITIVE));
     let mut grid = VertexGrid::new(m + 2, nvc);
     for i in 0..=m {
         for c in 0..nvc {

@@ -1,0 +1,395 @@
+//! Dynamic aeroelastic time marching: the free- (or prescribed-) wake UVLM (eq. 3) and the
+//! flexible beam with its body frame (eqs. 1–2, Newmark and quaternions), strongly coupled by
+//! fluid–structure sub-iterations with relaxation of the aerodynamic loads.
+//!
+//! Everything is solved in the body frame A, which moves with the hinge roll (and side-slip):
+//! the UVLM sees the free stream `C^{AG} (0, −U, 0) − v_A` and the frame rotation ω_A, and
+//! the beam the aerodynamic nodal loads (dead within a step) and its weight.
+//!
+//! One step t_n → t_{n+1} (`k` the sub-iteration, `L` the nodal loads):
+//! 1. beam: Newmark step from t_n with `L_k` → state `s_k(t_{n+1})`;
+//! 2. UVLM: step from t_n to the lattice of `s_k` (positions, velocities, ailerons) → `L̃_k`;
+//! 3. `ε = ‖L̃_k − L_k‖ / ‖L̃_k‖`; stop when `ε ≤ tol`, else `L_{k+1} = L_k + ω (L̃_k − L_k)`.
+//!
+//! The loose option is a single pass (`max_iterations = 1`).
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+use super::AeroelasticError;
+use super::model::{AeroelasticModel, nodal_loads, section_velocities};
+use super::statics::FlightCondition;
+use crate::beam::element::BodyKinematics;
+use crate::beam::energy::energies;
+use crate::beam::{
+    BeamState, BodyDofs, Newmark, NewmarkSettings, NodalLoad, SolveStatus, StepInputs, TranslationAxis,
+};
+use crate::manoeuvre::AileronInput;
+use crate::math::rotation::Quaternion;
+use crate::uvlm::{AeroForces, Inputs, UvlmSettings, UvlmState, UvlmWorkspace, solve_steady};
+use crate::wing::roll_axis;
+
+/// Settings of the fluid–structure coupling in time (study files: `solver.dynamic`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct DynamicCouplingSettings {
+    /// Maximum FSI sub-iterations per step; 1 is the loose (single pass) coupling. Default 20.
+    pub max_iterations: usize,
+    /// Tolerance on the relative change of the aerodynamic loads. Default 1e-4.
+    pub tolerance: f64,
+    /// Relaxation factor on the loads, in (0, 1]. Default 0.8.
+    pub relaxation: f64,
+    /// A tip displacement beyond this multiple of the semi-span stops the run as diverged.
+    /// Default 2.
+    pub runaway_tip_displacement: f64,
+    /// Structural time integration.
+    pub newmark: NewmarkSettings,
+}
+
+impl Default for DynamicCouplingSettings {
+    fn default() -> Self {
+        Self {
+            max_iterations: 20,
+            tolerance: 1e-4,
+            relaxation: 0.8,
+            runaway_tip_displacement: 2.0,
+            newmark: NewmarkSettings::default(),
+        }
+    }
+}
+
+impl DynamicCouplingSettings {
+    /// Check the ranges.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.max_iterations == 0 {
+            return Err("max_iterations must be at least 1".into());
+        }
+        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
+            return Err("tolerance must be in (0, 1)".into());
+        }
+        if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
+            return Err("relaxation must be in (0, 1]".into());
+        }
+        if !(self.runaway_tip_displacement > 0.0) {
+            return Err("runaway_tip_displacement must be positive".into());
+        }
+        self.newmark.validate()
+    }
+}
+
+/// What one step reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepRecord {
+    /// Time (s).
+    pub t_s: f64,
+    /// Roll angle about the hinge from the initial attitude, + raises the starboard wing (rad).
+    pub roll_rad: f64,
+    /// Roll rate (rad/s).
+    pub roll_rate_rad_s: f64,
+    /// Aerodynamic force in G (N): x spanwise (the paper's F_X), y forward, z up.
+    pub force_g: Vector3<f64>,
+    /// Aerodynamic moment about A's origin, in G (N m).
+    pub moment_g: Vector3<f64>,
+    /// Aileron deflections (β_L, β_R) (rad).
+    pub aileron_rad: (f64, f64),
+    /// Port tip position in G (m).
+    pub tip_left_g: Vector3<f64>,
+    /// Starboard tip position in G (m).
+    pub tip_right_g: Vector3<f64>,
+    /// Elastic twist of the port and starboard tips about the beam axis (rad, nose up +).
+    pub tip_twist_rad: (f64, f64),
+    /// Side-slip velocity of the hinge along x_G (m/s).
+    pub sideslip_velocity_mps: f64,
+    /// Position of the hinge along x_G (m).
+    pub sideslip_position_m: f64,
+    /// FSI sub-iterations used.
+    pub fsi_iterations: usize,
+    /// Kinetic and strain energy of the structure (J).
+    pub kinetic_energy_j: f64,
+    /// Strain energy (J).
+    pub strain_energy_j: f64,
+}
+
+/// How a step ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepStatus {
+    /// The step converged.
+    Converged,
+    /// The step did not converge or the solution ran away; the reason.
+    Diverged(String),
+}
+
+/// A running coupled simulation (explicit state, no hidden globals).
+pub struct AeroelasticSimulation<'m> {
+    model: &'m AeroelasticModel,
+    flight: FlightCondition,
+    uvlm_settings: UvlmSettings,
+    settings: DynamicCouplingSettings,
+    dt: f64,
+    /// Beam state at the current time.
+    pub beam: BeamState,
+    /// UVLM state at the current time.
+    pub uvlm: UvlmState,
+    workspace: UvlmWorkspace,
+    newmark: Newmark,
+    loads: Vec<NodalLoad>,
+    forces: AeroForces,
+    attitude0: Quaternion,
+    aileron: (f64, f64),
+    fsi_iterations: usize,
+}
+
+impl<'m> AeroelasticSimulation<'m> {
+    /// Start from the static equilibrium `equilibrium` (its attitude the trim pitch), with
+    /// the wake of the steady solution and `wake_rows` wake rows, time step `dt` (s).
+    pub fn new(
+        model: &'m AeroelasticModel,
+        equilibrium: &BeamState,
+        flight: FlightCondition,
+        uvlm_settings: UvlmSettings,
+        settings: DynamicCouplingSettings,
+        dt: f64,
+        wake_rows: usize,
+    ) -> Result<Self, AeroelasticError> {
+        settings.validate().map_err(AeroelasticError::InvalidSettings)?;
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(AeroelasticError::InvalidSettings(format!("time step must be positive, got {dt}")));
+        }
+        let uvlm_settings = UvlmSettings { rho: flight.density_kg_m3, ..uvlm_settings };
+        let mut beam = equilibrium.clone();
+        beam.body.attitude = flight.attitude();
+        beam.qd.iter_mut().for_each(|v| *v = 0.0);
+        beam.qdd.iter_mut().for_each(|v| *v = 0.0);
+        let nb = model.beam.body.count();
+        beam.body.chi = vec![0.0; nb];
+        beam.body.chi_dot = vec![0.0; nb];
+        let lat = &model.lattice;
+        let geometry = LatticeMotion::of(model, &beam, &flight, (0.0, 0.0), (0.0, 0.0));
+        let inputs = geometry.inputs(dt);
+        let steady = solve_steady(lat, &inputs, &UvlmSettings { free_wake: false, ..uvlm_settings })?;
+        let uvlm = UvlmState::from_steady(lat, &steady, &inputs, wake_rows)?;
+        let workspace = UvlmWorkspace::new(lat, wake_rows);
+        let loads = nodal_loads(&steady.forces);
+        let mut newmark = Newmark::new(&model.beam, settings.newmark.clone())?;
+        let at_rest = StepInputs { loads: &loads, prescribed_body: BodyKinematics::at_rest() };
+        newmark.initialise(&model.beam, &mut beam, &at_rest)?;
+        Ok(Self {
+            model,
+            flight,
+            uvlm_settings,
+            settings,
+            dt,
+            attitude0: beam.body.attitude,
+            beam,
+            uvlm,
+            workspace,
+            newmark,
+            loads,
+            forces: steady.forces,
+            aileron: (0.0, 0.0),
+            fsi_iterations: 0,
+        })
+    }
+
+    /// Time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.uvlm.time
+    }
+
+    /// Aerodynamic forces at the current time (in A).
+    pub fn forces(&self) -> &AeroForces {
+        &self.forces
+    }
+
+    /// Advance one step with the aileron input.
+    pub fn step(&mut self, input: &dyn AileronInput) -> Result<StepStatus, AeroelasticError> {
+        let t_new = self.time() + self.dt;
+        let aileron = input.pair(t_new);
+        let aileron_rate = input.pair_rate(t_new);
+        let (beam_n, uvlm_n) = (self.beam.clone(), self.uvlm.clone());
+        let mut loads = self.loads.clone();
+        let mut converged = false;
+        let mut last_change = f64::NAN;
+        for k in 1..=self.settings.max_iterations {
+            self.fsi_iterations = k;
+            let mut beam = beam_n.clone();
+            let inputs = StepInputs { loads: &loads, prescribed_body: BodyKinematics::at_rest() };
+            let report = self.newmark.step(&self.model.beam, &mut beam, self.dt, &inputs)?;
+            if report.status != SolveStatus::Converged {
+                return Ok(StepStatus::Diverged(format!(
+                    "structural step at t = {t_new:.4} s: {:?} after {} iterations{}",
+                    report.status,
+                    report.iterations,
+                    report.message.map(|m| format!(" ({m})")).unwrap_or_default()
+                )));
+            }
+            let mut uvlm = uvlm_n.clone();
+            let motion = LatticeMotion::of(self.model, &beam, &self.flight, aileron, aileron_rate);
+            let inputs = motion.inputs(self.dt);
+            crate::uvlm::step(
+                &self.model.lattice,
+                &mut uvlm,
+                &inputs,
+                &self.uvlm_settings,
+                &mut self.workspace,
+            )?;
+            let new_loads = nodal_loads(&self.workspace.forces);
+            let change = load_change(&loads, &new_loads);
+            last_change = change;
+            self.beam = beam;
+            self.uvlm = uvlm;
+            self.forces = self.workspace.forces.clone();
+            if change <= self.settings.tolerance || k == self.settings.max_iterations {
+                converged = change <= self.settings.tolerance || self.settings.max_iterations == 1;
+                loads = new_loads;
+                break;
+            }
+            let w = self.settings.relaxation;
+            loads = loads
+                .iter()
+                .zip(&new_loads)
+                .map(|(old, new)| NodalLoad {
+                    force: old.force + (new.force - old.force) * w,
+                    moment: old.moment + (new.moment - old.moment) * w,
+                    ..*new
+                })
+                .collect();
+        }
+        self.loads = loads;
+        self.aileron = aileron;
+        if !converged {
+            return Ok(StepStatus::Diverged(format!(
+                "FSI did not converge at t = {t_new:.4} s in {} iterations (load change {last_change:.2e})",
+                self.settings.max_iterations
+            )));
+        }
+        let semi = self.model.wing.semi_span_m;
+        let reference = &self.model.beam.positions;
+        let worst = (0..self.model.beam.node_count())
+            .map(|i| (self.beam.position(i) - reference[i]).norm())
+            .fold(0.0_f64, f64::max);
+        if !worst.is_finite() || worst > self.settings.runaway_tip_displacement * semi {
+            return Ok(StepStatus::Diverged(format!(
+                "runaway: displacement {worst:.3e} m exceeds {} semi-spans at t = {t_new:.4} s",
+                self.settings.runaway_tip_displacement
+            )));
+        }
+        if self.forces.total_force.iter().any(|f| !f.is_finite()) {
+            return Ok(StepStatus::Diverged(format!("non-finite aerodynamic force at t = {t_new:.4} s")));
+        }
+        Ok(StepStatus::Converged)
+    }
+
+    /// The record of the current time.
+    pub fn record(&self) -> StepRecord {
+        let model = self.model;
+        let c_ga = self.beam.body.c_ga();
+        let relative = Quaternion { w: self.attitude0.w, v: -self.attitude0.v }.mul(&self.beam.body.attitude);
+        let roll = relative.to_crv().dot(&roll_axis());
+        let (_, w_a) = self.beam.body.velocities(&model.beam.body);
+        let (slide_v, _) = sideslip(&model.beam.body, &self.beam);
+        let left = 0;
+        let right = model.wing.tip_node();
+        let e = energies(&model.beam, &self.beam);
+        StepRecord {
+            t_s: self.time(),
+            roll_rad: roll,
+            roll_rate_rad_s: w_a.dot(&roll_axis()),
+            force_g: c_ga * self.forces.total_force,
+            moment_g: c_ga * self.forces.total_moment,
+            aileron_rad: self.aileron,
+            tip_left_g: self.beam.position_global(left),
+            tip_right_g: self.beam.position_global(right),
+            tip_twist_rad: (self.beam.crv(left).x, self.beam.crv(right).x),
+            sideslip_velocity_mps: slide_v,
+            sideslip_position_m: self.beam.body.origin.x,
+            fsi_iterations: self.fsi_iterations,
+            kinetic_energy_j: e.kinetic,
+            strain_energy_j: e.strain,
+        }
+    }
+}
+
+/// Side-slip velocity along x_G (m/s) and the coordinate index, when A may slide.
+fn sideslip(dofs: &BodyDofs, state: &BeamState) -> (f64, Option<usize>) {
+    if let BodyDofs::Free { translations, .. } = dofs {
+        for (k, t) in translations.iter().enumerate() {
+            if let TranslationAxis::Global(e) = t
+                && (e.x - 1.0).abs() < 1e-12
+            {
+                return (state.body.chi[k], Some(k));
+            }
+        }
+    }
+    (0.0, None)
+}
+
+/// Relative change between two load sets: ‖new − old‖ / ‖new‖ over forces and moments.
+fn load_change(old: &[NodalLoad], new: &[NodalLoad]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (o, n) in old.iter().zip(new) {
+        num += (n.force - o.force).norm_squared() + (n.moment - o.moment).norm_squared();
+        den += n.force.norm_squared() + n.moment.norm_squared();
+    }
+    (num / den.max(1e-300)).sqrt()
+}
+
+/// The lattice geometry and motion of a beam state, as UVLM inputs in A.
+struct LatticeMotion {
+    surface: Vec<Vector3<f64>>,
+    velocity: Vec<Vector3<f64>>,
+    refs: Vec<Vector3<f64>>,
+    free_stream: Vector3<f64>,
+    omega: Vector3<f64>,
+    deflection: Vec<f64>,
+    deflection_rate: Vec<f64>,
+}
+
+impl LatticeMotion {
+    fn of(
+        model: &AeroelasticModel,
+        beam: &BeamState,
+        flight: &FlightCondition,
+        aileron: (f64, f64),
+        aileron_rate: (f64, f64),
+    ) -> Self {
+        let lat = &model.lattice;
+        let sections = model.sections(beam);
+        let nv = (lat.m + 1) * lat.n_stations;
+        let mut surface = vec![Vector3::zeros(); nv];
+        lat.surface_from_sections(&sections, &mut surface);
+        let (vel, omega_sections) = section_velocities(&model.beam, beam);
+        let mut velocity = vec![Vector3::zeros(); nv];
+        lat.surface_velocities_from_sections(&sections, &vel, &omega_sections, &mut velocity);
+        let c_ag = beam.body.c_ga().transpose();
+        let (v_a, w_a) = beam.body.velocities(&model.beam.body);
+        Self {
+            surface,
+            velocity,
+            refs: sections.iter().map(|s| s.position).collect(),
+            free_stream: c_ag * Vector3::new(0.0, -flight.speed_mps, 0.0) - v_a,
+            omega: w_a,
+            deflection: model.deflections(aileron.0, aileron.1),
+            deflection_rate: model.deflections(aileron_rate.0, aileron_rate.1),
+        }
+    }
+
+    fn inputs(&self, dt: f64) -> Inputs<'_> {
+        Inputs {
+            surface: &self.surface,
+            surface_velocity: &self.velocity,
+            reference_points: &self.refs,
+            free_stream: self.free_stream,
+            frame_angular_velocity: self.omega,
+            deflection: &self.deflection,
+            deflection_rate: &self.deflection_rate,
+            gust: None,
+            dt,
+        }
+    }
+}
