@@ -619,3 +619,41 @@ fn coincident_hinge_stations_are_supported() {
     assert!(d < 1e-12);
     assert!(split.norm() / f0.station_force[8].norm() < 1e-9);
 }
+
+/// Station order does not matter: the left semi-wing listed root → tip (stations running
+/// towards −x) gives the mirror image of the right one, and a positive aileron deflection
+/// raises the lift on both (β > 0 is trailing edge down whatever the station order).
+#[test]
+fn station_order_and_aileron_sign() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 3f64.to_radians(), 16, false);
+    let all = w.sections();
+    let right: Vec<_> = all[8..].to_vec();
+    let left: Vec<_> = all[..=8].iter().rev().copied().collect();
+    let lift = |sections: &[flexwing::uvlm::Section], beta: f64| {
+        let n = sections.len() - 1;
+        let spec = [ControlSurfaceSpec { station_start: n - 3, station_end: n, hinge_fraction: 0.75 }];
+        let lat = Lattice::new(4, sections, &spec).expect("lattice");
+        let nv = (lat.m + 1) * sections.len();
+        let mut surface = vec![Vector3::zeros(); nv];
+        lat.surface_from_sections(sections, &mut surface);
+        let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+        let c = Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: 1.0 };
+        solve_steady(&c.lat, &inputs(&c, 10.0, &[beta], &[0.0], 0.0), &set).expect("steady").forces
+    };
+    let (r0, l0) = (lift(&right, 0.0), lift(&left, 0.0));
+    let (r1, l1) = (lift(&right, 0.05), lift(&left, 0.05));
+    println!(
+        "semi-wings: L right {:.6} left {:.6}; with aileron {:.6} {:.6}; Fx {:.3e} {:.3e}",
+        r0.total_force.z,
+        l0.total_force.z,
+        r1.total_force.z,
+        l1.total_force.z,
+        r0.total_force.x,
+        l0.total_force.x
+    );
+    assert!(((r0.total_force.z - l0.total_force.z) / r0.total_force.z).abs() < 1e-12);
+    assert!(((r0.total_force.x + l0.total_force.x) / r0.total_force.z).abs() < 1e-12);
+    assert!(((r1.total_force.z - l1.total_force.z) / r1.total_force.z).abs() < 1e-12);
+    assert!(r1.total_force.z > r0.total_force.z);
+}
