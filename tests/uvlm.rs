@@ -657,3 +657,52 @@ fn station_order_and_aileron_sign() {
     assert!(((r1.total_force.z - l1.total_force.z) / r1.total_force.z).abs() < 1e-12);
     assert!(r1.total_force.z > r0.total_force.z);
 }
+
+/// Counts allocations made by the current thread (to check that a step allocates nothing).
+struct CountingAlloc;
+
+thread_local! {
+    static ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; the counter is a thread-local Cell.
+unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        // SAFETY: same layout contract as the caller's.
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: ptr was allocated by System with this layout.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+/// DESIGN.md "no allocation inside a time step": after the first step (which sizes
+/// nothing either, but factorises), steps with moving geometry, free wake, deflecting
+/// ailerons and wake truncation allocate nothing on the calling thread (serial kernel).
+#[test]
+fn step_does_not_allocate() {
+    let set = UvlmSettings { free_wake: true, parallel: false, ..UvlmSettings::default() };
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 4f64.to_radians(), 12, false);
+    let cs = [ControlSurfaceSpec { station_start: 3, station_end: 6, hinge_fraction: 0.75 }];
+    let mut c = rigid(w, 4, &cs);
+    let base = c.surface.clone();
+    let mut state = UvlmState::new(&c.lat, 6).expect("state");
+    let mut ws = UvlmWorkspace::new(&c.lat, 6);
+    step(&c.lat, &mut state, &inputs(&c, 10.0, &[0.0], &[0.0], 0.025), &set, &mut ws).expect("step");
+    let before = ALLOCS.with(|a| a.get());
+    for k in 1..12 {
+        for (p, p0) in c.surface.iter_mut().zip(&base) {
+            *p = p0 + Vector3::new(0.0, 0.0, 1e-3 * k as f64 * p0.x * p0.x);
+        }
+        let beta = [0.01 * k as f64];
+        step(&c.lat, &mut state, &inputs(&c, 10.0, &beta, &[0.4], 0.025), &set, &mut ws).expect("step");
+    }
+    let n = ALLOCS.with(|a| a.get()) - before;
+    println!("allocations in 11 steps: {n}, factorisations {}", ws.n_factorisations);
+    assert_eq!(n, 0);
+}
