@@ -457,7 +457,7 @@ fn kussner_sharp_edged_gust() {
 }
 
 /// Thin-aerofoil flap theory: ΔCl = 2(π − θh + sin θh) β, cos θh = 1 − 2 x_h/c
-/// (Katz & Plotkin 2001, §5.4; REFERENCES.md "Formulation sources"). Full-span flap with
+/// (thin-aerofoil theory, e.g. Katz & Plotkin 2001, ch. 5; REFERENCES.md "Formulation sources"). Full-span flap with
 /// the hinge at 75 % chord on an AR 1000 plate, midspan section, 16 × 8 mesh, β = 1°.
 /// Tolerance 10 % (issue 4); measured −2.9 % (8 chordwise: −5.5 %; 4 chordwise, the
 /// paper's mesh: −10.3 %, the hinge singularity converges slowly).

@@ -2,7 +2,7 @@
 //! after construction).
 //!
 //! `A[p][q]` is the normal velocity at collocation point `p` induced by ring `q` with unit
-//! circulation; the non-penetration condition (Katz & Plotkin 2001, eq. 13.116) is
+//! circulation; the non-penetration condition (Katz & Plotkin 2001, ch. 12–13) is
 //! `A Γ = −(V_air − V_body + V_wake) · n`.
 
 use faer::dyn_stack::{MemBuffer, MemStack};

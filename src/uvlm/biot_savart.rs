@@ -1,7 +1,8 @@
 //! Biot–Savart law for straight vortex segments with a smooth core.
 //!
 //! The velocity induced at `p` by a segment from `a` to `b` carrying circulation Γ is
-//! (Katz & Plotkin 2001, eq. 10.115, with a Rosenhead/Vatistas-type smooth core)
+//! (Katz & Plotkin 2001, ch. 10, straight vortex segment, with a Rosenhead/Vatistas-type
+//! smooth core)
 //!
 //! ```text
 //! r1 = p − a,  r2 = p − b,  r0 = b − a,  c = r1 × r2

@@ -1,7 +1,7 @@
 //! Aerodynamic forces: the Joukowski theorem on every bound segment with the local
 //! velocity (free stream, gust, body motion and all induced velocities at the segment
 //! midpoint), plus the unsteady term ρ A n dΓ/dt on each panel (Simpson, Palacios & Murua,
-//! AIAA J. 51(7), 2013, eqs. 9–12). Segment forces go half to each end vertex, the unsteady
+//! AIAA J. 51(7), 2013). Segment forces go half to each end vertex, the unsteady
 //! term a quarter to each ring vertex; vertex forces are then reduced to forces and
 //! moments about each station's reference point.
 

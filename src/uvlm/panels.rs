@@ -1,6 +1,6 @@
 //! Bound-panel geometry of one configuration: column-expanded surface grid, vortex rings a
 //! quarter panel aft of each panel's leading edge, collocation points at three quarters
-//! of the panel chord (mid-span), unit normals and areas (Katz & Plotkin 2001, §12.3).
+//! of the panel chord (mid-span), unit normals and areas (Katz & Plotkin 2001, ch. 12).
 
 use nalgebra::Vector3;
 

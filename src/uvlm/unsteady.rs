@@ -1,4 +1,4 @@
-//! The unsteady step (Katz & Plotkin 2001, §13.12; Murua, Palacios & Graham 2012):
+//! The unsteady step (Katz & Plotkin 2001, ch. 13; Murua, Palacios & Graham 2012):
 //! convect the wake (prescribed: air velocity of the free stream and frame motion; free:
 //! plus all induced velocities), shed the trailing-edge row (the new wake ring carries the
 //! previous trailing-edge circulation), truncate at `max_wake` rows, rebuild the bound
