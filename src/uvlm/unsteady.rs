@@ -161,6 +161,13 @@ impl UvlmWorkspace {
 
 /// Advance `state` by `inputs.dt` to the configuration in `inputs` (at the new time).
 /// The forces at the new time are left in `ws.forces`.
+///
+/// dΓ/dt is the second-order backward difference `(3Γⁿ⁺¹ − 4Γⁿ + Γⁿ⁻¹)/(2 dt)`, which
+/// assumes a constant `dt`. After an impulsive start from [`UvlmState::new`] (Γ = 0 before
+/// t = 0) the first two steps carry the added-mass impulse of the start and its BDF2
+/// overshoot; start from [`UvlmState::from_steady`] to avoid it.
+///
+/// Errors: size mismatches, a non-positive `dt`, or a singular AIC matrix.
 pub fn step(
     lat: &Lattice,
     state: &mut UvlmState,
