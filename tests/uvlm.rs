@@ -485,7 +485,7 @@ fn flap_lift_increment_thin_aerofoil() {
 
 /// Control-surface topology: two adjacent surfaces deflected equally give exactly the
 /// lattice of one surface spanning both (the doubled column at their common station
-/// closes, the sliver panel has zero area and no circulation), and for small deflections
+/// closes and the sliver panel has zero area), and for small deflections
 /// the lift increments superpose (no leakage through the gap at a surface end).
 #[test]
 fn control_surface_ends_are_exact_and_superpose() {
@@ -705,4 +705,49 @@ fn step_does_not_allocate() {
     let n = ALLOCS.with(|a| a.get()) - before;
     println!("allocations in 11 steps: {n}, factorisations {}", ws.n_factorisations);
     assert_eq!(n, 0);
+}
+
+/// Deflected ailerons with a free wake (the paper's set-up, coarser): the wake behind the
+/// control-surface ends stays a continuous sheet, and lift, side force and rolling moment
+/// agree with the prescribed-wake values within 1 % after 60 steps (AR 32, 4 × 16,
+/// β = ∓0.18 rad, 15-chord wake; measured in the test output).
+#[test]
+fn free_wake_with_ailerons_matches_prescribed() {
+    let n = 16;
+    let w = RigidWing {
+        span: 32.0,
+        chord: 1.0,
+        alpha: 4f64.to_radians(),
+        n_span: n,
+        cosine: false,
+        elastic_axis: 0.5,
+    };
+    let spec = [
+        ControlSurfaceSpec { station_start: 0, station_end: 2, hinge_fraction: 0.75 },
+        ControlSurfaceSpec { station_start: 14, station_end: 16, hinge_fraction: 0.75 },
+    ];
+    let c = rigid(w, 4, &spec);
+    let u = 25.0;
+    let dt = 1.0 / (4.0 * u);
+    let beta = [-0.18, 0.18];
+    let run = |free: bool| {
+        let set = UvlmSettings { free_wake: free, rho: 0.08891, ..UvlmSettings::default() };
+        let inp = inputs(&c, u, &beta, &[0.0, 0.0], dt);
+        let st = solve_steady(&c.lat, &inp, &set).expect("steady");
+        let mut state = UvlmState::from_steady(&c.lat, &st, &inp, 60).expect("state");
+        let mut ws = UvlmWorkspace::new(&c.lat, 60);
+        for _ in 0..60 {
+            step(&c.lat, &mut state, &inp, &set, &mut ws).expect("step");
+        }
+        (ws.forces.total_force, ws.forces.total_moment)
+    };
+    let ((fp, mp), (ff, mf)) = (run(false), run(true));
+    println!(
+        "ailerons, prescribed: L {:.3} Fx {:.4} My {:.2}; free: L {:.3} Fx {:.4} My {:.2}",
+        fp.z, fp.x, mp.y, ff.z, ff.x, mf.y
+    );
+    assert!(ff.iter().all(|x| x.is_finite()));
+    assert!(((ff.z - fp.z) / fp.z).abs() < 0.01);
+    assert!(((ff.x - fp.x) / fp.x).abs() < 0.01);
+    assert!(((mf.y - mp.y) / mp.y).abs() < 0.01);
 }

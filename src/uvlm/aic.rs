@@ -15,11 +15,14 @@ use super::biot_savart::{FRAC_1_4PI, segment_velocity};
 use super::lattice::Lattice;
 use super::panels::{BoundGeometry, VertexGrid};
 
-/// Unknown index of ring `(r, pc)` of the combined grid, or `None` (sliver).
-/// Rows `r ≥ M` (a steady wake) map to the trailing-edge panel of the column.
+/// Unknowns (index, weight) carrying ring `(r, pc)` of the combined grid: one for an
+/// active panel, the two neighbours with weight ½ for a sliver. Rows `r ≥ M` (a steady
+/// wake) map to the trailing-edge panels of the column.
 #[inline]
-pub fn ring_unknown(lat: &Lattice, r: usize, pc: usize) -> Option<usize> {
-    lat.unknown(r.min(lat.m - 1), pc)
+pub fn ring_unknowns(lat: &Lattice, r: usize, pc: usize) -> [(usize, f64); 2] {
+    let base = r.min(lat.m - 1) * lat.n_active_cols;
+    let [(a, wa), (b, wb)] = lat.col_weights[pc];
+    [(base + a, wa), (base + b, wb)]
 }
 
 /// Assemble `A` (row-major `n × n`, n = active panels) from the rings in vertex rows
@@ -44,37 +47,26 @@ pub fn assemble(
             let v = segment_velocity(x, grid.get(i0, j0), grid.get(i1, j1), FRAC_1_4PI, delta2);
             v[0] * nrm.x + v[1] * nrm.y + v[2] * nrm.z
         };
+        let scatter = |ring: Option<(usize, usize)>, sign: f64, e: f64, row: &mut [f64]| {
+            if let Some((r, pc)) = ring {
+                for (q, wq) in ring_unknowns(lat, r, pc) {
+                    row[q] += sign * wq * e;
+                }
+            }
+        };
         for i in 0..=rings {
             for pc in 0..nc {
-                let plus = if i < rings { ring_unknown(lat, i, pc) } else { None };
-                let minus = if i > 0 { ring_unknown(lat, i - 1, pc) } else { None };
-                if plus.is_none() && minus.is_none() {
-                    continue;
-                }
                 let e = w(i, pc, i, pc + 1);
-                if let Some(q) = plus {
-                    row[q] += e;
-                }
-                if let Some(q) = minus {
-                    row[q] -= e;
-                }
+                scatter(if i < rings { Some((i, pc)) } else { None }, 1.0, e, row);
+                scatter(if i > 0 { Some((i - 1, pc)) } else { None }, -1.0, e, row);
             }
             if i == rings {
                 break;
             }
             for vc in 0..=nc {
-                let plus = if vc > 0 { ring_unknown(lat, i, vc - 1) } else { None };
-                let minus = if vc < nc { ring_unknown(lat, i, vc) } else { None };
-                if plus.is_none() && minus.is_none() {
-                    continue;
-                }
                 let e = w(i, vc, i + 1, vc);
-                if let Some(q) = plus {
-                    row[q] += e;
-                }
-                if let Some(q) = minus {
-                    row[q] -= e;
-                }
+                scatter(if vc > 0 { Some((i, vc - 1)) } else { None }, 1.0, e, row);
+                scatter(if vc < nc { Some((i, vc)) } else { None }, -1.0, e, row);
             }
         }
     });

@@ -112,8 +112,8 @@ fn for_each_bound_edge(m: usize, nc: usize, mut f: impl FnMut(usize, usize, usiz
 }
 
 /// At a control-surface end the two chordwise edges of the sliver column are nearly
-/// coincident lines carrying almost opposite circulations. Their mutual induced velocity is
-/// a near-field artefact of the split (of order Γ/ε, or Γε/δ² inside the core) and its
+/// coincident lines (a gap of ε ~ β × flap chord). Their mutual induced velocity is a
+/// near-field artefact of the split (of order Γ/ε, or Γε/δ² inside the core) and its
 /// Joukowski forces do not cancel once the lines form a wedge, which would add a force that
 /// does not vanish with β. The force on each of the pair is therefore evaluated without
 /// the other's contribution (the pair then acts like the single edge it replaces).
@@ -196,7 +196,7 @@ pub fn evaluate(
         *v = Vector3::zeros();
     }
     let g = |i: usize, j: usize| inp.gamma[i * nc + j];
-    let unknown = |i: usize, pc: usize| lat.unknown(i, pc);
+    let na = lat.n_active_cols;
     let mut e = 0;
     let rho = inp.rho;
     for_each_bound_edge(m, nc, |i0, c0, i1, c1| {
@@ -207,32 +207,33 @@ pub fn evaluate(
         let vel = (inp.air)(&mid) + Vector3::new(ws.mu[e], ws.mv[e], ws.mw[e]) - body;
         e += 1;
         let jk = vel.cross(&(b - a)) * rho;
-        // (panel unknown, signed circulation it contributes to this edge)
+        // Each adjacent ring contributes its signed circulation to the edge; the force of
+        // that part goes to the ring's panel (a sliver's to its two neighbours, halved).
         let mut net = 0.0;
-        let mut add = |u: Option<usize>, gam: f64, net: &mut f64| {
+        let mut add = |i: usize, pc: usize, gam: f64, net: &mut f64| {
             *net += gam;
-            if let Some(u) = u {
-                out.panel[u] += jk * gam;
-            }
+            let [(ka, wa), (kb, wb)] = lat.col_weights[pc];
+            out.panel[i * na + ka] += jk * (gam * wa);
+            out.panel[i * na + kb] += jk * (gam * wb);
         };
         if i0 == i1 {
             // spanwise edge at vertex row i0, panel column c0
             if i0 < m {
-                add(unknown(i0, c0), g(i0, c0), &mut net);
+                add(i0, c0, g(i0, c0), &mut net);
             }
             if i0 > 0 {
-                add(unknown(i0 - 1, c0), -g(i0 - 1, c0), &mut net);
+                add(i0 - 1, c0, -g(i0 - 1, c0), &mut net);
             }
             if i0 == m {
                 // the first wake ring's leading edge lies on the trailing-edge segment
-                add(unknown(m - 1, c0), inp.gamma_wake0[c0], &mut net);
+                add(m - 1, c0, inp.gamma_wake0[c0], &mut net);
             }
         } else {
             if c0 > 0 {
-                add(unknown(i0, c0 - 1), g(i0, c0 - 1), &mut net);
+                add(i0, c0 - 1, g(i0, c0 - 1), &mut net);
             }
             if c0 < nc {
-                add(unknown(i0, c0), -g(i0, c0), &mut net);
+                add(i0, c0, -g(i0, c0), &mut net);
             }
         }
         let f = jk * net;
@@ -242,7 +243,8 @@ pub fn evaluate(
     if let Some(gd) = inp.gamma_dot {
         for i in 0..m {
             for pc in 0..nc {
-                let Some(u) = unknown(i, pc) else { continue };
+                // slivers have (nearly) zero area: their unsteady term is neglected
+                let Some(u) = lat.unknown(i, pc) else { continue };
                 let f = geo.normal[u] * (rho * geo.area[u] * gd[u]);
                 out.panel[u] += f;
                 for (ii, cc) in [(i, pc), (i, pc + 1), (i + 1, pc), (i + 1, pc + 1)] {

@@ -6,7 +6,9 @@
 //! edge. At a station where a control surface ends (and which is not a wing tip), the
 //! vertex column is doubled behind the hinge: the deflected and the undeflected panels
 //! each keep their own side edge, and the zero-width "sliver" panel column between them
-//! carries no circulation (inactive). The control surface therefore spans exactly the
+//! is not an unknown: its circulation is the mean of its neighbours', so the bound and
+//! shed vortex sheets stay continuous across the gap (a sealed gap, the zero-width limit
+//! of a twisted panel) and no strong vortex pair is shed. The control surface spans exactly the
 //! stations asked for. Vortex rings and collocation points are built by
 //! [`crate::uvlm::panels`].
 
@@ -87,6 +89,11 @@ pub struct Lattice {
     pub col_unknown: Vec<Option<usize>>,
     /// Number of active panel columns N_a; unknown `(i, pc)` is `i · N_a + col_unknown[pc]`.
     pub n_active_cols: usize,
+    /// Ring circulation of each panel column as a weighted sum of active columns (same
+    /// row): `[(k, 1), (k, 0)]` for an active column, `[(k_left, ½), (k_right, ½)]` for a
+    /// sliver, whose circulation is the mean of its neighbours so that the vortex sheet
+    /// (bound and shed) stays continuous across the gap and no strong vortex pair forms.
+    pub col_weights: Vec<[(usize, f64); 2]>,
 }
 
 impl Lattice {
@@ -188,6 +195,20 @@ impl Lattice {
         if n_active_cols == 0 {
             return Err(UvlmError::InvalidLattice("no panel of non-zero width".into()));
         }
+        let col_weights = (0..col_unknown.len())
+            .map(|pc| match col_unknown[pc] {
+                Some(k) => [(k, 1.0), (k, 0.0)],
+                None => {
+                    let left = col_unknown[..pc].iter().rev().find_map(|c| *c);
+                    let right = col_unknown[pc + 1..].iter().find_map(|c| *c);
+                    match (left, right) {
+                        (Some(l), Some(r)) => [(l, 0.5), (r, 0.5)],
+                        (Some(k), None) | (None, Some(k)) => [(k, 1.0), (k, 0.0)],
+                        (None, None) => [(0, 0.0), (0, 0.0)],
+                    }
+                }
+            })
+            .collect();
         let normal_sign = {
             let a = &reference[0];
             let b = &reference[n_stations - 1];
@@ -207,6 +228,7 @@ impl Lattice {
             normal_sign,
             col_unknown,
             n_active_cols,
+            col_weights,
         })
     }
 
@@ -225,6 +247,14 @@ impl Lattice {
     #[inline]
     pub fn unknown(&self, i: usize, pc: usize) -> Option<usize> {
         self.col_unknown[pc].map(|k| i * self.n_active_cols + k)
+    }
+
+    /// Circulation of ring `(i, pc)` from the active-panel circulations `gamma` (m²/s).
+    #[inline]
+    pub fn ring_gamma(&self, i: usize, pc: usize, gamma: &[f64]) -> f64 {
+        let [(a, wa), (b, wb)] = self.col_weights[pc];
+        let base = i * self.n_active_cols;
+        wa * gamma[base + a] + wb * gamma[base + b]
     }
 
     /// Panel-force index of chordwise row `i` (0 = leading edge) in station interval

@@ -71,9 +71,7 @@ pub fn solve_steady(
     let mut g_all = vec![0.0; (m + 1) * nc];
     for i in 0..m {
         for pc in 0..nc {
-            if let Some(u) = lat.unknown(i, pc) {
-                g_all[i * nc + pc] = gamma[u];
-            }
+            g_all[i * nc + pc] = lat.ring_gamma(i, pc, &gamma);
         }
     }
     let (bound, wake) = g_all.split_at_mut(m * nc);

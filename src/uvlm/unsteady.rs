@@ -88,9 +88,7 @@ impl UvlmState {
         }
         for i in 0..m {
             for pc in 0..nc {
-                if let Some(u) = lat.unknown(i, pc) {
-                    s.gamma[i * nc + pc] = sol.gamma[u];
-                }
+                s.gamma[i * nc + pc] = lat.ring_gamma(i, pc, &sol.gamma);
             }
         }
         for r in 0..max_wake {
@@ -284,10 +282,7 @@ pub fn step(
     state.gamma_bound.copy_from_slice(&ws.rhs);
     for i in 0..m {
         for pc in 0..nc {
-            state.gamma[i * nc + pc] = match lat.unknown(i, pc) {
-                Some(u) => ws.rhs[u],
-                None => 0.0,
-            };
+            state.gamma[i * nc + pc] = lat.ring_gamma(i, pc, &ws.rhs);
         }
     }
 
