@@ -39,3 +39,38 @@ pub fn shed(grid: &mut VertexGrid, gamma: &mut [f64], m: usize, n_wake: usize, m
     gamma.copy_within((m - 1) * nc..m * nc, m * nc);
     new_n
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shed_shifts_rows_and_truncates() {
+        // M = 1 bound row, 2 ring columns, up to 2 wake rows.
+        let (m, max_wake) = (1, 2);
+        let mut grid = VertexGrid::new(m + 1 + max_wake, 3);
+        let mut gamma = vec![0.0; (m + max_wake) * 2];
+        let mark = |g: &mut VertexGrid, row: usize, v: f64| {
+            for j in 0..3 {
+                g.y[row * 3 + j] = v;
+            }
+        };
+        mark(&mut grid, 1, -1.0); // trailing edge row
+        gamma[0..2].copy_from_slice(&[5.0, 6.0]);
+        let n = shed(&mut grid, &mut gamma, m, 0, max_wake);
+        assert_eq!(n, 1);
+        assert_eq!(grid.y[2 * 3], -1.0);
+        assert_eq!(&gamma[2..4], &[5.0, 6.0]);
+        gamma[0..2].copy_from_slice(&[7.0, 8.0]);
+        mark(&mut grid, 1, -0.5);
+        let n = shed(&mut grid, &mut gamma, m, n, max_wake);
+        assert_eq!(n, 2);
+        assert_eq!((grid.y[2 * 3], grid.y[3 * 3]), (-0.5, -1.0));
+        assert_eq!(&gamma[2..6], &[7.0, 8.0, 5.0, 6.0]);
+        // Full: the oldest row (Γ = 5, 6) is dropped.
+        gamma[0..2].copy_from_slice(&[9.0, 10.0]);
+        let n = shed(&mut grid, &mut gamma, m, n, max_wake);
+        assert_eq!(n, 2);
+        assert_eq!(&gamma[2..6], &[9.0, 10.0, 7.0, 8.0]);
+    }
+}
