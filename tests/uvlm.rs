@@ -5,7 +5,7 @@ use flexwing::uvlm::biot_savart::{
 };
 use flexwing::uvlm::{
     ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace, solve_steady,
-    step,
+    step, wake_rows,
 };
 use nalgebra::Vector3;
 
@@ -750,4 +750,71 @@ fn free_wake_with_ailerons_matches_prescribed() {
     assert!(((ff.z - fp.z) / fp.z).abs() < 0.01);
     assert!(((ff.x - fp.x) / fp.x).abs() < 0.01);
     assert!(((mf.y - mp.y) / mp.y).abs() < 0.01);
+}
+
+/// REFERENCES.md, UVLM, Theodorsen C(k), pitch about the quarter chord, driven through the
+/// body-frame inputs the coupling uses: the lattice is fixed in a frame A that pitches as
+/// α = α0 cos ωt, so the free stream seen in A turns with α and the frame rotation enters
+/// through `frame_angular_velocity` (the prescribed wake convects with the air velocity
+/// in A, −ω × p included). Lift (normal to the inertial free stream) against
+/// L = πρb²(Uα̇ − b a α̈) + 2πρUbC(k)[Uα + b(½ − a)α̇], a = −½. AR 1000, 16 × 8, k = 0.5,
+/// 3 cycles, 30-chord wake. Tolerance 5 % (as for plunge); measured amplitude −1.6 %,
+/// phase −3.0 %.
+#[test]
+fn theodorsen_pitch_in_body_frame() {
+    let set = UvlmSettings::default();
+    let (u, chord, m, n, k) = (1.0f64, 1.0f64, 16usize, 8usize, 0.5f64);
+    let b = chord / 2.0;
+    let omega = k * u / b;
+    let alpha0 = 1f64.to_radians();
+    let w = RigidWing::with_aspect_ratio(1000.0, chord, 0.0, n, true);
+    let c = rigid(w, m, &[]);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let steps_per_cycle = (period / (chord / (m as f64 * u))).round() as usize;
+    let dt = period / steps_per_cycle as f64;
+    let rows = wake_rows(30.0, chord, u, dt);
+    let mut state = UvlmState::new(&c.lat, rows).expect("state");
+    let mut ws = UvlmWorkspace::new(&c.lat, rows);
+    let mid = n / 2;
+    let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
+    let (mut re, mut im) = (0.0, 0.0);
+    let cycles = 3;
+    for s in 1..=cycles * steps_per_cycle {
+        let t = s as f64 * dt;
+        let alpha = alpha0 * (omega * t).cos();
+        let alpha_dot = -alpha0 * omega * (omega * t).sin();
+        let mut inp = inputs(&c, u, &[], &[], dt);
+        inp.free_stream = Vector3::new(0.0, -u * alpha.cos(), u * alpha.sin());
+        inp.frame_angular_velocity = Vector3::new(alpha_dot, 0.0, 0.0);
+        step(&c.lat, &mut state, &inp, &set, &mut ws).expect("step");
+        if s > (cycles - 1) * steps_per_cycle {
+            let mut f = Vector3::zeros();
+            for i in 0..m {
+                f += ws.forces.panel[i * n + mid - 1] + ws.forces.panel[i * n + mid];
+            }
+            let l = (f.y * alpha.sin() + f.z * alpha.cos()) / width;
+            re += l * (omega * t).cos() * 2.0 / steps_per_cycle as f64;
+            im -= l * (omega * t).sin() * 2.0 / steps_per_cycle as f64;
+        }
+    }
+    let (f_c, g_c) = theodorsen_c(k);
+    let pi = std::f64::consts::PI;
+    let rho = set.rho;
+    let a = -0.5;
+    // α = α0 e^{iωt}: non-circulatory πρb²(iωU + b a ω²) α0 (α̈ = −ω² α),
+    // circulatory 2πρUb C(k) (U + iω b(½ − a)) α0.
+    let nc = (pi * rho * b * b * b * a * omega * omega, pi * rho * b * b * omega * u);
+    let q = (u, omega * b * (0.5 - a));
+    let circ =
+        (2.0 * pi * rho * u * b * (f_c * q.0 - g_c * q.1), 2.0 * pi * rho * u * b * (f_c * q.1 + g_c * q.0));
+    let (tr, ti) = ((nc.0 + circ.0) * alpha0, (nc.1 + circ.1) * alpha0);
+    let (am, ph) = ((re * re + im * im).sqrt(), im.atan2(re));
+    let (ta, tp) = ((tr * tr + ti * ti).sqrt(), ti.atan2(tr));
+    let (ea, ep) = ((am - ta) / ta, (ph - tp) / tp);
+    println!(
+        "Theodorsen pitch k = {k}: amplitude {:+.2} %, phase {ph:.4} vs {tp:.4} rad ({:+.2} %)",
+        100.0 * ea,
+        100.0 * ep
+    );
+    assert!(ea.abs() < 0.05 && ep.abs() < 0.05, "{ea} {ep}");
 }
