@@ -818,3 +818,33 @@ fn theodorsen_pitch_in_body_frame() {
     );
     assert!(ea.abs() < 0.05 && ep.abs() < 0.05, "{ea} {ep}");
 }
+
+/// The deflection rate enters the boundary condition as the hinge-rotation velocity of the
+/// flap vertices: β̇ > 0 (trailing edge moving down) equals supplying the vertex
+/// velocities β̇ e_x × (p − h) by hand (to round-off; a full-span flap, so that no column
+/// is doubled), and raises the lift.
+#[test]
+fn deflection_rate_is_a_hinge_rotation_velocity() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(10.0, 1.0, 0.0, 20, false);
+    let spec = [ControlSurfaceSpec { station_start: 0, station_end: 20, hinge_fraction: 0.75 }];
+    let c = rigid(w, 4, &spec);
+    let rate = 2.0;
+    let with_rate = solve_steady(&c.lat, &inputs(&c, 10.0, &[0.0], &[rate], 0.0), &set).expect("steady");
+    let mut manual = rigid(w, 4, &spec);
+    let ns = manual.lat.n_stations;
+    let hr = manual.lat.hinge_row.expect("hinge");
+    for j in 0..ns {
+        let h = manual.surface[hr * ns + j];
+        for i in (hr + 1)..=manual.lat.m {
+            let p = manual.surface[i * ns + j];
+            manual.vel[i * ns + j] = Vector3::x().cross(&(p - h)) * rate;
+        }
+    }
+    let by_hand =
+        solve_steady(&manual.lat, &inputs(&manual, 10.0, &[0.0], &[0.0], 0.0), &set).expect("steady");
+    let (lr, lm) = (with_rate.forces.total_force.z, by_hand.forces.total_force.z);
+    println!("deflection rate: lift {lr:.9} (β̇) vs {lm:.9} (vertex velocities)");
+    assert!(lr > 1.0);
+    assert!(((lr - lm) / lr).abs() < 1e-12);
+}
