@@ -43,7 +43,7 @@ fn inputs<'a>(c: &'a Case, u: f64, defl: &'a [f64], rate: &'a [f64], dt: f64) ->
 }
 
 fn q(s: &UvlmSettings, u: f64) -> f64 {
-    0.5 * s.rho * u * u
+    0.5 * s.rho_kg_m3 * u * u
 }
 
 /// Steady CL of a rigid rectangular plate.
@@ -297,7 +297,7 @@ fn plunge(k: f64, m: usize, n: usize, cycles: usize, wake_chords: f64) -> ((f64,
     // Theodorsen, z up, h = −z: L̂ = πρb²ω² z0 − 2πρ U b C(k) iω z0.
     let (f, g) = theodorsen_c(k);
     let pi = std::f64::consts::PI;
-    let rho = set.rho;
+    let rho = set.rho_kg_m3;
     let th = (
         pi * rho * b * b * omega * omega * z0 + 2.0 * pi * rho * u * b * omega * z0 * g,
         -2.0 * pi * rho * u * b * omega * z0 * f,
@@ -731,7 +731,7 @@ fn free_wake_with_ailerons_matches_prescribed() {
     let dt = 1.0 / (4.0 * u);
     let beta = [-0.18, 0.18];
     let run = |free: bool| {
-        let set = UvlmSettings { free_wake: free, rho: 0.08891, ..UvlmSettings::default() };
+        let set = UvlmSettings { free_wake: free, rho_kg_m3: 0.08891, ..UvlmSettings::default() };
         let inp = inputs(&c, u, &beta, &[0.0, 0.0], dt);
         let st = solve_steady(&c.lat, &inp, &set).expect("steady");
         let mut state = UvlmState::from_steady(&c.lat, &st, &inp, 60).expect("state");
@@ -799,7 +799,7 @@ fn theodorsen_pitch_in_body_frame() {
     }
     let (f_c, g_c) = theodorsen_c(k);
     let pi = std::f64::consts::PI;
-    let rho = set.rho;
+    let rho = set.rho_kg_m3;
     let a = -0.5;
     // α = α0 e^{iωt}: non-circulatory πρb²(iωU + b a ω²) α0 (α̈ = −ω² α),
     // circulatory 2πρUb C(k) (U + iω b(½ − a)) α0.

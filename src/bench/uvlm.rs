@@ -88,7 +88,7 @@ fn paper_step(free_wake: bool, moving: bool) -> Result<(f64, f64), crate::Error>
         gust: None,
         dt: chord / (m as f64 * speed),
     };
-    let settings = UvlmSettings { rho: 0.08891, free_wake, ..UvlmSettings::default() };
+    let settings = UvlmSettings { rho_kg_m3: 0.08891, free_wake, ..UvlmSettings::default() };
     let sol = solve_steady(&lat, &inputs, &settings)?;
     let mut state = UvlmState::from_steady(&lat, &sol, &inputs, rows)?;
     // Make every wake circulation differ, so that no edge has a zero net circulation and

@@ -263,7 +263,8 @@ pub struct VelocitiesMut<'a> {
 }
 
 /// Which block kernel evaluates the segments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Kernel {
     /// IEEE square roots and division (divider-bound).
     Exact,

@@ -30,7 +30,7 @@
 //!     free_stream: Vector3::new(0.0, -u, 0.0), frame_angular_velocity: Vector3::zeros(),
 //!     deflection: &[0.02], deflection_rate: &[0.0], gust: None, dt,
 //! };
-//! let settings = UvlmSettings { rho: 0.08891, ..UvlmSettings::default() };
+//! let settings = UvlmSettings { rho_kg_m3: 0.08891, ..UvlmSettings::default() };
 //! let steady = solve_steady(&lat, &inputs, &settings).unwrap();
 //! let rows = wake_rows(25.0, 1.0, u, dt);
 //! let mut state = UvlmState::from_steady(&lat, &steady, &inputs, rows).unwrap();
@@ -71,15 +71,20 @@ pub enum UvlmError {
     /// The AIC matrix is singular (degenerate panels).
     #[error("singular AIC matrix")]
     SingularAic,
+    /// A setting is out of range.
+    #[error("invalid UVLM setting: {0}")]
+    InvalidSettings(String),
 }
 
-/// UVLM settings (one struct; defaults in [`UvlmSettings::default`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// UVLM settings (one struct; defaults in [`UvlmSettings::default`]; unknown fields are
+/// errors when read from a study file).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct UvlmSettings {
     /// Air density (kg/m³). Default 1.225.
-    pub rho: f64,
+    pub rho_kg_m3: f64,
     /// Absolute vortex core radius δ of the smooth core (m). Default 1e-4.
-    pub core_radius: f64,
+    pub core_radius_m: f64,
     /// Convect the wake with the local velocity (free wake) instead of the free stream
     /// plus frame motion (prescribed wake). Default false.
     pub free_wake: bool,
@@ -95,13 +100,32 @@ pub struct UvlmSettings {
 impl Default for UvlmSettings {
     fn default() -> Self {
         Self {
-            rho: 1.225,
-            core_radius: 1e-4,
+            rho_kg_m3: 1.225,
+            core_radius_m: 1e-4,
             free_wake: false,
             steady_wake_factor: 1000.0,
             parallel: true,
             kernel: biot_savart::Kernel::Refined,
         }
+    }
+}
+
+impl UvlmSettings {
+    /// Check the values (positive density, non-negative core radius, wake factor ≥ 10).
+    pub fn validate(&self) -> Result<(), UvlmError> {
+        if !(self.rho_kg_m3 > 0.0 && self.rho_kg_m3.is_finite()) {
+            return Err(UvlmError::InvalidSettings(format!("rho_kg_m3 = {}", self.rho_kg_m3)));
+        }
+        if !(self.core_radius_m >= 0.0 && self.core_radius_m.is_finite()) {
+            return Err(UvlmError::InvalidSettings(format!("core_radius_m = {}", self.core_radius_m)));
+        }
+        if !(self.steady_wake_factor >= 10.0 && self.steady_wake_factor.is_finite()) {
+            return Err(UvlmError::InvalidSettings(format!(
+                "steady_wake_factor = {}",
+                self.steady_wake_factor
+            )));
+        }
+        Ok(())
     }
 }
 

@@ -31,6 +31,7 @@ pub fn solve_steady(
     settings: &UvlmSettings,
 ) -> Result<SteadySolution, UvlmError> {
     inputs.check(lat)?;
+    settings.validate()?;
     let m = lat.m;
     let nc = lat.n_panel_columns();
     let nvc = nc + 1;
@@ -58,7 +59,7 @@ pub fn solve_steady(
         grid.set(m + 1, c, &(te + dir * length));
     }
     let mut lu = AicLu::new(n_act);
-    assemble(lat, &geo, &grid, m + 1, settings.core_radius, &mut lu.a);
+    assemble(lat, &geo, &grid, m + 1, settings.core_radius_m, &mut lu.a);
     lu.factor()?;
     let mut rhs = vec![0.0; n_act];
     for (u, r) in rhs.iter_mut().enumerate() {
@@ -82,14 +83,14 @@ pub fn solve_steady(
     let mut forces = AeroForces::new(lat);
     let air = |p: &Vector3<f64>| inputs.air(p, 0.0);
     let finp = ForceInputs {
-        rho: settings.rho,
+        rho: settings.rho_kg_m3,
         gamma: &g_all[..m * nc],
         gamma_wake0: &g_all[m * nc..],
         gamma_dot: None,
         sources: &sources,
         air: &air,
         reference_points: inputs.reference_points,
-        core_radius: settings.core_radius,
+        core_radius: settings.core_radius_m,
         parallel: settings.parallel,
         kernel: settings.kernel,
     };

@@ -174,6 +174,7 @@ pub fn step(
     ws: &mut UvlmWorkspace,
 ) -> Result<(), UvlmError> {
     inputs.check(lat)?;
+    settings.validate()?;
     if state.grid.cols != lat.columns.len() || state.gamma_bound.len() != lat.n_active() {
         return Err(UvlmError::InputSize("state does not match the lattice".into()));
     }
@@ -189,7 +190,7 @@ pub fn step(
     let dt = inputs.dt;
     let t_old = state.time;
     let t_new = t_old + dt;
-    let delta = settings.core_radius;
+    let delta = settings.core_radius_m;
 
     // Bound geometry at the new time (needed first for an impulsive start).
     ws.geo.update(lat, inputs.surface, inputs.surface_velocity, inputs.deflection, inputs.deflection_rate);
@@ -291,7 +292,7 @@ pub fn step(
     push_edges(&state.grid, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
     let air = |p: &Vector3<f64>| inputs.air(p, t_new);
     let finp = ForceInputs {
-        rho: settings.rho,
+        rho: settings.rho_kg_m3,
         gamma: &state.gamma[..m * nc],
         gamma_wake0: &state.gamma[m * nc..(m + 1) * nc],
         gamma_dot: Some(&ws.gamma_dot),
