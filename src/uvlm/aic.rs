@@ -11,7 +11,7 @@ use faer::{MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use super::UvlmError;
-use super::biot_savart::{FRAC_1_4PI, segment_velocity};
+use super::biot_savart::{Targets, normal_influence};
 use super::lattice::Lattice;
 use super::panels::{BoundGeometry, VertexGrid};
 
@@ -25,8 +25,13 @@ pub fn ring_unknowns(lat: &Lattice, r: usize, pc: usize) -> [(usize, f64); 2] {
     [(base + a, wa), (base + b, wb)]
 }
 
-/// Assemble `A` (row-major `n × n`, n = active panels) from the rings in vertex rows
+/// Assemble `A` (column-major `n × n`, n = active panels) from the rings in vertex rows
 /// `0 ..= rings` of `grid` (rows ≥ M belong to a steady wake tied to the TE panel).
+///
+/// Column `q` (one unknown) is the normal velocity of its ring(s) with unit circulation:
+/// its own panel ring, half of each adjacent sliver ring, and (steady) the wake rings of
+/// its column. Columns run in parallel; each ring leg is one vectorised pass over all
+/// collocation points ([`normal_influence`]).
 pub fn assemble(
     lat: &Lattice,
     geo: &BoundGeometry,
@@ -37,36 +42,30 @@ pub fn assemble(
 ) {
     let n = lat.n_active();
     assert_eq!(a.len(), n * n, "AIC size");
+    let m = lat.m;
     let nc = lat.n_panel_columns();
-    let delta2 = core_radius * core_radius;
-    a.par_chunks_mut(n).enumerate().for_each(|(p, row)| {
-        row.fill(0.0);
-        let x = [geo.cx[p], geo.cy[p], geo.cz[p]];
-        let nrm = geo.normal[p];
-        let w = |i0: usize, j0: usize, i1: usize, j1: usize| {
-            let v = segment_velocity(x, grid.get(i0, j0), grid.get(i1, j1), FRAC_1_4PI, delta2);
-            v[0] * nrm.x + v[1] * nrm.y + v[2] * nrm.z
-        };
-        let scatter = |ring: Option<(usize, usize)>, sign: f64, e: f64, row: &mut [f64]| {
-            if let Some((r, pc)) = ring {
-                for (q, wq) in ring_unknowns(lat, r, pc) {
-                    row[q] += sign * wq * e;
+    let na = lat.n_active_cols;
+    // Panel column of each active column.
+    let x = Targets { x: &geo.cx, y: &geo.cy, z: &geo.cz };
+    let nrm = Targets { x: &geo.nx, y: &geo.ny, z: &geo.nz };
+    a.par_chunks_mut(n).enumerate().for_each(|(q, col)| {
+        col.fill(0.0);
+        let (i, k) = (q / na, q % na);
+        let Some(pck) = lat.col_unknown.iter().position(|c| *c == Some(k)) else { return };
+        let lo = pck.saturating_sub(2);
+        let hi = (pck + 2).min(nc - 1);
+        for pc in lo..=hi {
+            let [(ka, wa), (kb, wb)] = lat.col_weights[pc];
+            let w = if ka == k { wa } else { 0.0 } + if kb == k { wb } else { 0.0 };
+            if w == 0.0 {
+                continue;
+            }
+            let last = if i + 1 == m { rings } else { i + 1 };
+            for r in i..last {
+                let v = [grid.get(r, pc), grid.get(r, pc + 1), grid.get(r + 1, pc + 1), grid.get(r + 1, pc)];
+                for leg in 0..4 {
+                    normal_influence(x, nrm, v[leg], v[(leg + 1) % 4], w, core_radius, col);
                 }
-            }
-        };
-        for i in 0..=rings {
-            for pc in 0..nc {
-                let e = w(i, pc, i, pc + 1);
-                scatter(if i < rings { Some((i, pc)) } else { None }, 1.0, e, row);
-                scatter(if i > 0 { Some((i - 1, pc)) } else { None }, -1.0, e, row);
-            }
-            if i == rings {
-                break;
-            }
-            for vc in 0..=nc {
-                let e = w(i, vc, i + 1, vc);
-                scatter(if vc > 0 { Some((i, vc - 1)) } else { None }, 1.0, e, row);
-                scatter(if vc < nc { Some((i, vc)) } else { None }, -1.0, e, row);
             }
         }
     });
@@ -75,7 +74,7 @@ pub fn assemble(
 /// Dense LU of the AIC matrix, factorised in place.
 pub struct AicLu {
     n: usize,
-    /// Row-major `n × n`: the matrix before [`AicLu::factor`], its LU factors after.
+    /// Column-major `n × n`: the matrix before [`AicLu::factor`], its LU factors after.
     pub a: Vec<f64>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
@@ -107,7 +106,7 @@ impl AicLu {
     /// Factorise the matrix stored in `a` (partial pivoting). Fails if it is singular.
     pub fn factor(&mut self) -> Result<(), UvlmError> {
         let n = self.n;
-        let mat = MatMut::from_row_major_slice_mut(&mut self.a, n, n);
+        let mat = MatMut::from_column_major_slice_mut(&mut self.a, n, n);
         factor::lu_in_place(
             mat,
             &mut self.perm,
@@ -130,7 +129,7 @@ impl AicLu {
             return Err(UvlmError::SingularAic);
         }
         let n = self.n;
-        let lu = MatRef::from_row_major_slice(&self.a, n, n);
+        let lu = MatRef::from_column_major_slice(&self.a, n, n);
         let perm = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
         let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
         solve::solve_in_place(lu, lu, perm, rhs, Par::Seq, MemStack::new(&mut self.buf));

@@ -240,6 +240,93 @@ fn block_dispatch(
     block_body(px, py, pz, u, v, w, s, delta2);
 }
 
+/// Add to `out[t]` the normal velocity `v(x_t) · n_t` induced at the targets by one segment
+/// `a → b` with `Γ/(4π)` = `g` (exact arithmetic, vectorised over the targets). Used to
+/// build influence-coefficient columns.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn normal_influence_body(
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    nx: &[f64],
+    ny: &[f64],
+    nz: &[f64],
+    a: [f64; 3],
+    b: [f64; 3],
+    g: f64,
+    delta2: f64,
+    out: &mut [f64],
+) {
+    let n = out.len();
+    let (px, py, pz) = (&px[..n], &py[..n], &pz[..n]);
+    let (nx, ny, nz) = (&nx[..n], &ny[..n], &nz[..n]);
+    let (r0x, r0y, r0z) = (b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+    let core = delta2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+    for t in 0..n {
+        let r1x = px[t] - a[0];
+        let r1y = py[t] - a[1];
+        let r1z = pz[t] - a[2];
+        let r2x = px[t] - b[0];
+        let r2y = py[t] - b[1];
+        let r2z = pz[t] - b[2];
+        let cx = r1y * r2z - r1z * r2y;
+        let cy = r1z * r2x - r1x * r2z;
+        let cz = r1x * r2y - r1y * r2x;
+        let n1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
+        let n2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
+        let d1 = r0x * r1x + r0y * r1y + r0z * r1z;
+        let d2 = r0x * r2x + r0y * r2y + r0z * r2z;
+        let c2 = cx * cx + cy * cy + cz * cz;
+        let f = g * (d1 * n2 - d2 * n1) / (n1 * n2 * (c2 + core) + TINY);
+        out[t] += f * (cx * nx[t] + cy * ny[t] + cz * nz[t]);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn normal_influence_avx2(
+    px: &[f64],
+    py: &[f64],
+    pz: &[f64],
+    nx: &[f64],
+    ny: &[f64],
+    nz: &[f64],
+    a: [f64; 3],
+    b: [f64; 3],
+    g: f64,
+    delta2: f64,
+    out: &mut [f64],
+) {
+    normal_influence_body(px, py, pz, nx, ny, nz, a, b, g, delta2, out);
+}
+
+/// Add to `out[t]` the normal velocity `v(x_t) · n_t` (m/s) induced at targets `x` (m) with
+/// unit normals `nrm` by the segment `a → b` carrying circulation `gamma` (m²/s), core
+/// radius `core_radius` (m). Exact arithmetic (same formula as [`segment_velocity`]).
+pub fn normal_influence(
+    x: Targets<'_>,
+    nrm: Targets<'_>,
+    a: [f64; 3],
+    b: [f64; 3],
+    gamma: f64,
+    core_radius: f64,
+    out: &mut [f64],
+) {
+    let g = gamma * FRAC_1_4PI;
+    let d2 = core_radius * core_radius;
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { normal_influence_avx2(x.x, x.y, x.z, nrm.x, nrm.y, nrm.z, a, b, g, d2, out) };
+            return;
+        }
+    }
+    normal_influence_body(x.x, x.y, x.z, nrm.x, nrm.y, nrm.z, a, b, g, d2, out);
+}
+
 /// Targets as SoA slices (m), all of the same length.
 #[derive(Debug, Clone, Copy)]
 pub struct Targets<'a> {

@@ -73,6 +73,12 @@ pub struct BoundGeometry {
     pub colloc_vel: Vec<Vector3<f64>>,
     /// Unit normals of the active panels.
     pub normal: Vec<Vector3<f64>>,
+    /// The same normals, SoA x (for the influence kernel).
+    pub nx: Vec<f64>,
+    /// Normal y.
+    pub ny: Vec<f64>,
+    /// Normal z.
+    pub nz: Vec<f64>,
     /// Areas of the active panels (m²).
     pub area: Vec<f64>,
 }
@@ -92,6 +98,9 @@ impl BoundGeometry {
             cz: vec![0.0; na],
             colloc_vel: vec![Vector3::zeros(); na],
             normal: vec![Vector3::zeros(); na],
+            nx: vec![0.0; na],
+            ny: vec![0.0; na],
+            nz: vec![0.0; na],
             area: vec![0.0; na],
         }
     }
@@ -147,6 +156,9 @@ impl BoundGeometry {
                 let d = (p11 - p00).cross(&(p01 - p10));
                 let dn = d.norm();
                 self.normal[u] = if dn > 0.0 { d / dn } else { Vector3::zeros() };
+                self.nx[u] = self.normal[u].x;
+                self.ny[u] = self.normal[u].y;
+                self.nz[u] = self.normal[u].z;
                 self.area[u] = 0.5 * dn;
             }
         }
