@@ -247,6 +247,11 @@ fn theodorsen_c(k: f64) -> (f64, f64) {
     }
 }
 
+thread_local! {
+    /// Complex amplitude of the quarter-chord moment of the last `plunge` run (N m/m).
+    static MOMENT: std::cell::Cell<(f64, f64)> = const { std::cell::Cell::new((0.0, 0.0)) };
+}
+
 /// Plunge z = z0 cos(ωt) of a 2-D-like wing (AR 1000); returns the midspan sectional lift
 /// complex amplitude (N/m) over the last full cycle, and the Theodorsen value.
 fn plunge(k: f64, m: usize, n: usize, cycles: usize, wake_chords: f64) -> ((f64, f64), (f64, f64)) {
@@ -292,6 +297,16 @@ fn plunge(k: f64, m: usize, n: usize, cycles: usize, wake_chords: f64) -> ((f64,
             l /= width;
             re += l * (omega * t).cos() * 2.0 / steps_per_cycle as f64;
             im -= l * (omega * t).sin() * 2.0 / steps_per_cycle as f64;
+            // quarter-chord pitching moment per span at the midspan station (its load
+            // covers half of each adjacent interval)
+            let mq = ws.forces.station_moment[mid].x / (0.5 * width);
+            MOMENT.with(|mm| {
+                let (a, b2) = mm.get();
+                mm.set((
+                    a + mq * (omega * t).cos() * 2.0 / steps_per_cycle as f64,
+                    b2 - mq * (omega * t).sin() * 2.0 / steps_per_cycle as f64,
+                ))
+            });
         }
     }
     // Theodorsen, z up, h = −z: L̂ = πρb²ω² z0 − 2πρ U b C(k) iω z0.
@@ -419,11 +434,26 @@ fn wagner_indicial_lift() {
 /// amplitude and phase against πρb²ḧ-type added mass + 2πρUbC(k)ḣ. k = 0.1: mesh 8 × 8,
 /// 60-chord wake, 2 cycles; k = 0.5: 16 × 8, 30-chord wake, 3 cycles. Tolerance 5 %.
 /// Measured: k = 0.1 amplitude −0.1 %, phase +0.7 %; k = 0.5 amplitude −1.7 %, phase
-/// +1.3 % (on 8 chordwise panels: −3.8 %, +2.6 %).
+/// +1.3 % (on 8 chordwise panels: −3.8 %, +2.6 %). Also the quarter-chord moment, which
+/// Theodorsen gives as the added mass alone, −πρb³ḧ/2: its error stays within 3 % of
+/// |L̂| c (measured 1.0 % at k = 0.1, 2.1 % at k = 0.5; the moment itself is 16 % low at
+/// k = 0.5).
 #[test]
 fn theodorsen_plunge() {
     for &(k, m, cycles, wake) in &[(0.1, 8usize, 2usize, 60.0), (0.5, 16, 3, 30.0)] {
+        MOMENT.with(|mm| mm.set((0.0, 0.0)));
         let ((re, im), (tr, ti)) = plunge(k, m, 8, cycles, wake);
+        let (mr, mi) = MOMENT.with(|mm| mm.get());
+        let (b, omega, z0) = (0.5, 2.0 * k, 0.01);
+        let m_th = -std::f64::consts::PI * 1.225 * b * b * b / 2.0 * omega * omega * z0;
+        let dm = ((mr - m_th).powi(2) + mi * mi).sqrt();
+        let lc = (re * re + im * im).sqrt() * 2.0 * b;
+        println!(
+            "Theodorsen k = {k}: quarter-chord moment ({mr:.3e}, {mi:.3e}) vs ({m_th:.3e}, 0): error {:.2} % of |L| c",
+            100.0 * dm / lc
+        );
+        // Centre of pressure within 3 % of the chord (the added-mass moment itself is small).
+        assert!(dm < 0.03 * lc, "moment error {dm:e}");
         let (a, p) = ((re * re + im * im).sqrt(), im.atan2(re));
         let (ta, tp) = ((tr * tr + ti * ti).sqrt(), ti.atan2(tr));
         let (ea, ep) = ((a - ta) / ta, (p - tp) / tp);

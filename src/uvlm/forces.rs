@@ -241,6 +241,10 @@ pub fn evaluate(
         ws.vertex[i1 * nvc + c1] += f * 0.5;
     });
     if let Some(gd) = inp.gamma_dot {
+        // The ring of circulation Γ is a doublet sheet of strength Γ over the ring's area,
+        // so ρ dΓ/dt acts at the ring's centre: a quarter to each ring vertex. (Placing it
+        // at the panel centre instead moves the plunge added-mass moment about the quarter
+        // chord further from Theodorsen: −26 % instead of −16 % at k = 0.5, 16 panels.)
         for i in 0..m {
             for pc in 0..nc {
                 // slivers have (nearly) zero area: their unsteady term is neglected
