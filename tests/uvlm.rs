@@ -878,3 +878,20 @@ fn deflection_rate_is_a_hinge_rotation_velocity() {
     assert!(lr > 1.0);
     assert!(((lr - lm) / lr).abs() < 1e-12);
 }
+
+/// Thin-aerofoil theory: the lift of a flat plate acts at the quarter chord. AR 1000
+/// plate (2-D-like midspan section), 8 × 8, stations on the quarter-chord line: the
+/// midspan station's pitching moment about its reference point is below 0.5 % of L c
+/// (measured 1.5e-7 c).
+#[test]
+fn flat_plate_centre_of_pressure_at_quarter_chord() {
+    let set = UvlmSettings::default();
+    let (m, n) = (8, 8);
+    let c = rigid(RigidWing::with_aspect_ratio(1000.0, 1.0, 2f64.to_radians(), n, true), m, &[]);
+    let sol = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set).expect("steady");
+    let mid = n / 2;
+    let (f, mo) = (sol.forces.station_force[mid], sol.forces.station_moment[mid]);
+    let x_cp = mo.x / f.norm();
+    println!("centre of pressure offset from c/4: {:.3e} c", x_cp);
+    assert!(x_cp.abs() < 5e-3);
+}
