@@ -895,3 +895,30 @@ fn flat_plate_centre_of_pressure_at_quarter_chord() {
     println!("centre of pressure offset from c/4: {:.3e} c", x_cp);
     assert!(x_cp.abs() < 5e-3);
 }
+
+/// Degenerate input is a status, not a panic: a wing of zero chord gives a singular AIC
+/// error, a NaN position too, mismatched arrays an input-size error.
+#[test]
+fn degenerate_inputs_are_errors() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 0.05, 8, false);
+    let mut sections = w.sections();
+    for s in sections.iter_mut() {
+        s.chord = 0.0;
+    }
+    let lat = Lattice::new(4, &sections, &[]).expect("lattice");
+    let nv = (lat.m + 1) * sections.len();
+    let mut surface = vec![Vector3::zeros(); nv];
+    lat.surface_from_sections(&sections, &mut surface);
+    let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+    let c = Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: 1.0 };
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::SingularAic)), "{r:?}");
+    let mut c = rigid(w, 4, &[]);
+    c.surface[3].x = f64::NAN;
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::SingularAic)), "{r:?}");
+    let c = rigid(w, 4, &[]);
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[0.1], &[0.0], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::InputSize(_))), "{r:?}");
+}

@@ -115,11 +115,17 @@ impl AicLu {
             MemStack::new(&mut self.buf),
             Default::default(),
         );
-        let mut min_pivot = f64::INFINITY;
+        // Every pivot finite and non-zero (NaN-safe: a NaN fails both tests).
+        let (mut max_pivot, mut ok) = (0.0f64, true);
         for i in 0..n {
-            min_pivot = min_pivot.min(self.a[i * n + i].abs());
+            let p = self.a[i * n + i].abs();
+            ok &= p.is_finite() && p > 0.0;
+            max_pivot = max_pivot.max(p);
         }
-        self.factored = min_pivot.is_finite() && min_pivot > 0.0;
+        for i in 0..n {
+            ok &= self.a[i * n + i].abs() > 1e-14 * max_pivot;
+        }
+        self.factored = ok;
         if self.factored { Ok(()) } else { Err(UvlmError::SingularAic) }
     }
 

@@ -71,6 +71,9 @@ pub enum UvlmError {
     /// The AIC matrix is singular (degenerate panels).
     #[error("singular AIC matrix")]
     SingularAic,
+    /// The solution became non-finite (e.g. a free wake that blew up).
+    #[error("non-finite UVLM solution at step {0}")]
+    NonFinite(usize),
     /// A setting is out of range.
     #[error("invalid UVLM setting: {0}")]
     InvalidSettings(String),

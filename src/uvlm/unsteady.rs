@@ -165,7 +165,8 @@ impl UvlmWorkspace {
 /// t = 0) the first two steps carry the added-mass impulse of the start and its BDF2
 /// overshoot; start from [`UvlmState::from_steady`] to avoid it.
 ///
-/// Errors: size mismatches, a non-positive `dt`, or a singular AIC matrix.
+/// Errors: size mismatches, a non-positive `dt`, a singular AIC matrix, or a non-finite
+/// solution (the state is then not usable).
 pub fn step(
     lat: &Lattice,
     state: &mut UvlmState,
@@ -306,5 +307,9 @@ pub fn step(
     evaluate(lat, &ws.geo, &finp, &mut ws.fws, &mut ws.forces);
     state.time = t_new;
     state.step += 1;
+    let f = ws.forces.total_force;
+    if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
+        return Err(UvlmError::NonFinite(state.step));
+    }
     Ok(())
 }
