@@ -1,4 +1,6 @@
-//! UVLM verification against analytical and published numbers (REFERENCES.md, "UVLM").
+//! UVLM verification against analytical and published numbers (REFERENCES.md, section
+//! "UVLM", lines 25–38; formulation sources at the end of that file). Each test states its
+//! mesh, the measured error and the tolerance; meshes are coarse enough for CI.
 
 use flexwing::uvlm::biot_savart::{
     Kernel, Segments, Targets, VelocitiesMut, induce_with, segment_velocity_reference,
@@ -55,7 +57,7 @@ fn steady_cl(ar: f64, alpha: f64, m: usize, n: usize) -> (f64, f64) {
     (f.z, -f.y)
 }
 
-/// REFERENCES.md, UVLM, line 1 (Tuck lift slopes): AR 4 → 3.6237, AR 8 → 4.5861,
+/// REFERENCES.md lines 27–28 (Tuck lift slopes): AR 4 → 3.6237, AR 8 → 4.5861,
 /// AR 16 → 5.2709 per rad. Cosine spanwise spacing, 16 chordwise panels, 64 (96 for AR 16)
 /// spanwise; errors at this mesh are 0.8 %, 0.8 %, 0.4 % (the coarser 8 × 32 mesh gives
 /// 1.9 %, 1.6 %, 0.7 %). Tolerance 3 % (issue 4).
@@ -238,7 +240,7 @@ fn wagner(s: f64) -> f64 {
     1.0 - 0.165 * (-0.0455 * s).exp() - 0.335 * (-0.3 * s).exp()
 }
 
-/// Complex Theodorsen function C(k) = F + iG (REFERENCES.md, UVLM, Theodorsen line).
+/// Complex Theodorsen function C(k) = F + iG (REFERENCES.md lines 33–34).
 fn theodorsen_c(k: f64) -> (f64, f64) {
     match k {
         k if (k - 0.1).abs() < 1e-12 => (0.831924, -0.172302),
@@ -359,7 +361,7 @@ fn gust_response(m: usize, n: usize, s_end: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// REFERENCES.md, UVLM, Katz & Plotkin (2001, p. 492): impulsively started AR 8 plate at
+/// REFERENCES.md lines 30–32, Katz & Plotkin (2001, p. 492): impulsively started AR 8 plate at
 /// 5°, CL = 0.343 @ 1.17, 0.370 @ 2.38, 0.392 @ 4.54, 0.400 @ 6.86, 0.4025 @ 9.03.
 /// Mesh 8 × 24 (uniform), U dt = c/8 (wake panels as long as bound panels), prescribed
 /// wake. Measured: −5.7 %, −2.0 %, −0.6 %, 0.0 %, +0.2 %: within the issue's 3 % from
@@ -399,7 +401,7 @@ fn katz_plotkin_impulsive_start_ar8() {
     }
 }
 
-/// REFERENCES.md, UVLM, Wagner (Jones) φ(s): midspan section of an AR 1000 plate started
+/// REFERENCES.md lines 35–37, Wagner (Jones) φ(s): midspan section of an AR 1000 plate started
 /// impulsively at α = 1e-3, sectional lift over the steady sectional lift. Mesh 8 × 8
 /// (cosine), U dt = c/8, 25-chord wake. Within 2 % for s ≥ 6 (three chords); measured
 /// worst −1.5 % (at s = 6; −1.1 % on 16 chordwise panels).
@@ -430,7 +432,7 @@ fn wagner_indicial_lift() {
     assert!(worst.1.abs() < 0.02);
 }
 
-/// REFERENCES.md, UVLM, Theodorsen C(k): plunging AR 1000 plate, midspan sectional lift
+/// REFERENCES.md lines 33–34, Theodorsen C(k): plunging AR 1000 plate, midspan sectional lift
 /// amplitude and phase against πρb²ḧ-type added mass + 2πρUbC(k)ḣ. k = 0.1: mesh 8 × 8,
 /// 60-chord wake, 2 cycles; k = 0.5: 16 × 8, 30-chord wake, 3 cycles. Tolerance 5 %.
 /// Measured: k = 0.1 amplitude −0.1 %, phase +0.7 %; k = 0.5 amplitude −1.7 %, phase
@@ -466,7 +468,7 @@ fn theodorsen_plunge() {
     }
 }
 
-/// REFERENCES.md, UVLM, Küssner (Sears–Sparks) ψ(s): sharp-edged gust entering at the
+/// REFERENCES.md line 38, Küssner (Sears–Sparks) ψ(s): sharp-edged gust entering at the
 /// leading edge, midspan section of an AR 1000 plate, mesh 8 × 8, U dt = c/8. Within 5 %
 /// for s ≥ 4 (two chords); measured worst −3.4 % near s = 25, where the Sears–Sparks fit
 /// itself runs above the exact Küssner function (our tail follows Wagner's).
@@ -782,7 +784,7 @@ fn free_wake_with_ailerons_matches_prescribed() {
     assert!(((mf.y - mp.y) / mp.y).abs() < 0.01);
 }
 
-/// REFERENCES.md, UVLM, Theodorsen C(k), pitch about the quarter chord, driven through the
+/// REFERENCES.md lines 33–34, Theodorsen C(k), pitch about the quarter chord, driven through the
 /// body-frame inputs the coupling uses: the lattice is fixed in a frame A that pitches as
 /// α = α0 cos ωt, so the free stream seen in A turns with α and the frame rotation enters
 /// through `frame_angular_velocity` (the prescribed wake convects with the air velocity
