@@ -715,7 +715,8 @@ static GLOBAL: CountingAlloc = CountingAlloc;
 
 /// DESIGN.md "no allocation inside a time step": after the first step (which sizes
 /// nothing either, but factorises), steps with moving geometry, free wake, deflecting
-/// ailerons and wake truncation allocate nothing on the calling thread (serial kernel).
+/// ailerons and wake truncation allocate nothing on the calling thread (serial run;
+/// with `parallel` the rayon pool's job queue may grow now and then, outside this code).
 #[test]
 fn step_does_not_allocate() {
     let set = UvlmSettings { free_wake: true, parallel: false, ..UvlmSettings::default() };

@@ -31,13 +31,14 @@ pub fn ring_unknowns(lat: &Lattice, r: usize, pc: usize) -> [(usize, f64); 2] {
 /// Column `q` (one unknown) is the normal velocity of its ring(s) with unit circulation:
 /// its own panel ring, half of each adjacent sliver ring, and (steady) the wake rings of
 /// its column. Columns run in parallel; each ring leg is one vectorised pass over all
-/// collocation points ([`normal_influence`]).
+/// collocation points ([`normal_influence`]). With `parallel`, on the rayon pool.
 pub fn assemble(
     lat: &Lattice,
     geo: &BoundGeometry,
     grid: &VertexGrid,
     rings: usize,
     core_radius: f64,
+    parallel: bool,
     a: &mut [f64],
 ) {
     let n = lat.n_active();
@@ -45,10 +46,9 @@ pub fn assemble(
     let m = lat.m;
     let nc = lat.n_panel_columns();
     let na = lat.n_active_cols;
-    // Panel column of each active column.
     let x = Targets { x: &geo.cx, y: &geo.cy, z: &geo.cz };
     let nrm = Targets { x: &geo.nx, y: &geo.ny, z: &geo.nz };
-    a.par_chunks_mut(n).enumerate().for_each(|(q, col)| {
+    let column = |(q, col): (usize, &mut [f64])| {
         col.fill(0.0);
         let (i, k) = (q / na, q % na);
         let Some(pck) = lat.col_unknown.iter().position(|c| *c == Some(k)) else { return };
@@ -68,7 +68,12 @@ pub fn assemble(
                 }
             }
         }
-    });
+    };
+    if parallel {
+        a.par_chunks_mut(n).enumerate().for_each(column);
+    } else {
+        a.chunks_mut(n).enumerate().for_each(column);
+    }
 }
 
 /// Dense LU of the AIC matrix, factorised in place.

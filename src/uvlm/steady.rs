@@ -59,7 +59,7 @@ pub fn solve_steady(
         grid.set(m + 1, c, &(te + dir * length));
     }
     let mut lu = AicLu::new(n_act);
-    assemble(lat, &geo, &grid, m + 1, settings.core_radius_m, &mut lu.a);
+    assemble(lat, &geo, &grid, m + 1, settings.core_radius_m, settings.parallel, &mut lu.a);
     lu.factor()?;
     let mut rhs = vec![0.0; n_act];
     for (u, r) in rhs.iter_mut().enumerate() {

@@ -241,7 +241,7 @@ pub fn step(
 
     // 3. AIC, refactorised only when the bound geometry changed.
     if !ws.aic_valid || ws.aic_surface != ws.geo.surface {
-        assemble(lat, &ws.geo, &state.grid, m, delta, &mut ws.aic.a);
+        assemble(lat, &ws.geo, &state.grid, m, delta, settings.parallel, &mut ws.aic.a);
         ws.aic_valid = false;
         ws.aic.factor()?;
         ws.aic_valid = true;
