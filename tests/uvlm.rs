@@ -1,11 +1,13 @@
-//! UVLM verification against analytical and published numbers (REFERENCES.md, "UVLM").
+//! UVLM verification against analytical and published numbers (REFERENCES.md, section
+//! "UVLM", lines 25–38; formulation sources at the end of that file). Each test states its
+//! mesh, the measured error and the tolerance; meshes are coarse enough for CI.
 
 use flexwing::uvlm::biot_savart::{
     Kernel, Segments, Targets, VelocitiesMut, induce_with, segment_velocity_reference,
 };
 use flexwing::uvlm::{
     ControlSurfaceSpec, Inputs, Lattice, RigidWing, UvlmSettings, UvlmState, UvlmWorkspace, solve_steady,
-    step,
+    step, wake_rows,
 };
 use nalgebra::Vector3;
 
@@ -43,7 +45,7 @@ fn inputs<'a>(c: &'a Case, u: f64, defl: &'a [f64], rate: &'a [f64], dt: f64) ->
 }
 
 fn q(s: &UvlmSettings, u: f64) -> f64 {
-    0.5 * s.rho * u * u
+    0.5 * s.rho_kg_m3 * u * u
 }
 
 /// Steady CL of a rigid rectangular plate.
@@ -55,7 +57,7 @@ fn steady_cl(ar: f64, alpha: f64, m: usize, n: usize) -> (f64, f64) {
     (f.z, -f.y)
 }
 
-/// REFERENCES.md, UVLM, line 1 (Tuck lift slopes): AR 4 → 3.6237, AR 8 → 4.5861,
+/// REFERENCES.md lines 27–28 (Tuck lift slopes): AR 4 → 3.6237, AR 8 → 4.5861,
 /// AR 16 → 5.2709 per rad. Cosine spanwise spacing, 16 chordwise panels, 64 (96 for AR 16)
 /// spanwise; errors at this mesh are 0.8 %, 0.8 %, 0.4 % (the coarser 8 × 32 mesh gives
 /// 1.9 %, 1.6 %, 0.7 %). Tolerance 3 % (issue 4).
@@ -238,13 +240,18 @@ fn wagner(s: f64) -> f64 {
     1.0 - 0.165 * (-0.0455 * s).exp() - 0.335 * (-0.3 * s).exp()
 }
 
-/// Complex Theodorsen function C(k) = F + iG (REFERENCES.md, UVLM, Theodorsen line).
+/// Complex Theodorsen function C(k) = F + iG (REFERENCES.md lines 33–34).
 fn theodorsen_c(k: f64) -> (f64, f64) {
     match k {
         k if (k - 0.1).abs() < 1e-12 => (0.831924, -0.172302),
         k if (k - 0.5).abs() < 1e-12 => (0.597936, -0.150710),
         _ => unreachable!(),
     }
+}
+
+thread_local! {
+    /// Complex amplitude of the quarter-chord moment of the last `plunge` run (N m/m).
+    static MOMENT: std::cell::Cell<(f64, f64)> = const { std::cell::Cell::new((0.0, 0.0)) };
 }
 
 /// Plunge z = z0 cos(ωt) of a 2-D-like wing (AR 1000); returns the midspan sectional lift
@@ -292,12 +299,22 @@ fn plunge(k: f64, m: usize, n: usize, cycles: usize, wake_chords: f64) -> ((f64,
             l /= width;
             re += l * (omega * t).cos() * 2.0 / steps_per_cycle as f64;
             im -= l * (omega * t).sin() * 2.0 / steps_per_cycle as f64;
+            // quarter-chord pitching moment per span at the midspan station (its load
+            // covers half of each adjacent interval)
+            let mq = ws.forces.station_moment[mid].x / (0.5 * width);
+            MOMENT.with(|mm| {
+                let (a, b2) = mm.get();
+                mm.set((
+                    a + mq * (omega * t).cos() * 2.0 / steps_per_cycle as f64,
+                    b2 - mq * (omega * t).sin() * 2.0 / steps_per_cycle as f64,
+                ))
+            });
         }
     }
     // Theodorsen, z up, h = −z: L̂ = πρb²ω² z0 − 2πρ U b C(k) iω z0.
     let (f, g) = theodorsen_c(k);
     let pi = std::f64::consts::PI;
-    let rho = set.rho;
+    let rho = set.rho_kg_m3;
     let th = (
         pi * rho * b * b * omega * omega * z0 + 2.0 * pi * rho * u * b * omega * z0 * g,
         -2.0 * pi * rho * u * b * omega * z0 * f,
@@ -344,7 +361,7 @@ fn gust_response(m: usize, n: usize, s_end: f64) -> Vec<(f64, f64)> {
     out
 }
 
-/// REFERENCES.md, UVLM, Katz & Plotkin (2001, p. 492): impulsively started AR 8 plate at
+/// REFERENCES.md lines 30–32, Katz & Plotkin (2001, p. 492): impulsively started AR 8 plate at
 /// 5°, CL = 0.343 @ 1.17, 0.370 @ 2.38, 0.392 @ 4.54, 0.400 @ 6.86, 0.4025 @ 9.03.
 /// Mesh 8 × 24 (uniform), U dt = c/8 (wake panels as long as bound panels), prescribed
 /// wake. Measured: −5.7 %, −2.0 %, −0.6 %, 0.0 %, +0.2 %: within the issue's 3 % from
@@ -384,7 +401,7 @@ fn katz_plotkin_impulsive_start_ar8() {
     }
 }
 
-/// REFERENCES.md, UVLM, Wagner (Jones) φ(s): midspan section of an AR 1000 plate started
+/// REFERENCES.md lines 35–37, Wagner (Jones) φ(s): midspan section of an AR 1000 plate started
 /// impulsively at α = 1e-3, sectional lift over the steady sectional lift. Mesh 8 × 8
 /// (cosine), U dt = c/8, 25-chord wake. Within 2 % for s ≥ 6 (three chords); measured
 /// worst −1.5 % (at s = 6; −1.1 % on 16 chordwise panels).
@@ -415,15 +432,30 @@ fn wagner_indicial_lift() {
     assert!(worst.1.abs() < 0.02);
 }
 
-/// REFERENCES.md, UVLM, Theodorsen C(k): plunging AR 1000 plate, midspan sectional lift
+/// REFERENCES.md lines 33–34, Theodorsen C(k): plunging AR 1000 plate, midspan sectional lift
 /// amplitude and phase against πρb²ḧ-type added mass + 2πρUbC(k)ḣ. k = 0.1: mesh 8 × 8,
 /// 60-chord wake, 2 cycles; k = 0.5: 16 × 8, 30-chord wake, 3 cycles. Tolerance 5 %.
 /// Measured: k = 0.1 amplitude −0.1 %, phase +0.7 %; k = 0.5 amplitude −1.7 %, phase
-/// +1.3 % (on 8 chordwise panels: −3.8 %, +2.6 %).
+/// +1.3 % (on 8 chordwise panels: −3.8 %, +2.6 %). Also the quarter-chord moment, which
+/// Theodorsen gives as the added mass alone, −πρb³ḧ/2: its error stays within 3 % of
+/// |L̂| c (measured 1.0 % at k = 0.1, 2.1 % at k = 0.5; the moment itself is 16 % low at
+/// k = 0.5).
 #[test]
 fn theodorsen_plunge() {
     for &(k, m, cycles, wake) in &[(0.1, 8usize, 2usize, 60.0), (0.5, 16, 3, 30.0)] {
+        MOMENT.with(|mm| mm.set((0.0, 0.0)));
         let ((re, im), (tr, ti)) = plunge(k, m, 8, cycles, wake);
+        let (mr, mi) = MOMENT.with(|mm| mm.get());
+        let (b, omega, z0) = (0.5, 2.0 * k, 0.01);
+        let m_th = -std::f64::consts::PI * 1.225 * b * b * b / 2.0 * omega * omega * z0;
+        let dm = ((mr - m_th).powi(2) + mi * mi).sqrt();
+        let lc = (re * re + im * im).sqrt() * 2.0 * b;
+        println!(
+            "Theodorsen k = {k}: quarter-chord moment ({mr:.3e}, {mi:.3e}) vs ({m_th:.3e}, 0): error {:.2} % of |L| c",
+            100.0 * dm / lc
+        );
+        // Centre of pressure within 3 % of the chord (the added-mass moment itself is small).
+        assert!(dm < 0.03 * lc, "moment error {dm:e}");
         let (a, p) = ((re * re + im * im).sqrt(), im.atan2(re));
         let (ta, tp) = ((tr * tr + ti * ti).sqrt(), ti.atan2(tr));
         let (ea, ep) = ((a - ta) / ta, (p - tp) / tp);
@@ -436,7 +468,7 @@ fn theodorsen_plunge() {
     }
 }
 
-/// REFERENCES.md, UVLM, Küssner (Sears–Sparks) ψ(s): sharp-edged gust entering at the
+/// REFERENCES.md line 38, Küssner (Sears–Sparks) ψ(s): sharp-edged gust entering at the
 /// leading edge, midspan section of an AR 1000 plate, mesh 8 × 8, U dt = c/8. Within 5 %
 /// for s ≥ 4 (two chords); measured worst −3.4 % near s = 25, where the Sears–Sparks fit
 /// itself runs above the exact Küssner function (our tail follows Wagner's).
@@ -457,7 +489,7 @@ fn kussner_sharp_edged_gust() {
 }
 
 /// Thin-aerofoil flap theory: ΔCl = 2(π − θh + sin θh) β, cos θh = 1 − 2 x_h/c
-/// (Katz & Plotkin 2001, §5.4; REFERENCES.md "Formulation sources"). Full-span flap with
+/// (thin-aerofoil theory, e.g. Katz & Plotkin 2001, ch. 5; REFERENCES.md "Formulation sources"). Full-span flap with
 /// the hinge at 75 % chord on an AR 1000 plate, midspan section, 16 × 8 mesh, β = 1°.
 /// Tolerance 10 % (issue 4); measured −2.9 % (8 chordwise: −5.5 %; 4 chordwise, the
 /// paper's mesh: −10.3 %, the hinge singularity converges slowly).
@@ -485,7 +517,7 @@ fn flap_lift_increment_thin_aerofoil() {
 
 /// Control-surface topology: two adjacent surfaces deflected equally give exactly the
 /// lattice of one surface spanning both (the doubled column at their common station
-/// closes, the sliver panel has zero area and no circulation), and for small deflections
+/// closes and the sliver panel has zero area), and for small deflections
 /// the lift increments superpose (no leakage through the gap at a surface end).
 #[test]
 fn control_surface_ends_are_exact_and_superpose() {
@@ -618,4 +650,278 @@ fn coincident_hinge_stations_are_supported() {
     println!("hinge duplicate: total force difference {d:e}, hinge load split error {:e}", split.norm());
     assert!(d < 1e-12);
     assert!(split.norm() / f0.station_force[8].norm() < 1e-9);
+}
+
+/// Station order does not matter: the left semi-wing listed root → tip (stations running
+/// towards −x) gives the mirror image of the right one, and a positive aileron deflection
+/// raises the lift on both (β > 0 is trailing edge down whatever the station order).
+#[test]
+fn station_order_and_aileron_sign() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 3f64.to_radians(), 16, false);
+    let all = w.sections();
+    let right: Vec<_> = all[8..].to_vec();
+    let left: Vec<_> = all[..=8].iter().rev().copied().collect();
+    let lift = |sections: &[flexwing::uvlm::Section], beta: f64| {
+        let n = sections.len() - 1;
+        let spec = [ControlSurfaceSpec { station_start: n - 3, station_end: n, hinge_fraction: 0.75 }];
+        let lat = Lattice::new(4, sections, &spec).expect("lattice");
+        let nv = (lat.m + 1) * sections.len();
+        let mut surface = vec![Vector3::zeros(); nv];
+        lat.surface_from_sections(sections, &mut surface);
+        let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+        let c = Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: 1.0 };
+        solve_steady(&c.lat, &inputs(&c, 10.0, &[beta], &[0.0], 0.0), &set).expect("steady").forces
+    };
+    let (r0, l0) = (lift(&right, 0.0), lift(&left, 0.0));
+    let (r1, l1) = (lift(&right, 0.05), lift(&left, 0.05));
+    println!(
+        "semi-wings: L right {:.6} left {:.6}; with aileron {:.6} {:.6}; Fx {:.3e} {:.3e}",
+        r0.total_force.z,
+        l0.total_force.z,
+        r1.total_force.z,
+        l1.total_force.z,
+        r0.total_force.x,
+        l0.total_force.x
+    );
+    assert!(((r0.total_force.z - l0.total_force.z) / r0.total_force.z).abs() < 1e-12);
+    assert!(((r0.total_force.x + l0.total_force.x) / r0.total_force.z).abs() < 1e-12);
+    assert!(((r1.total_force.z - l1.total_force.z) / r1.total_force.z).abs() < 1e-12);
+    assert!(r1.total_force.z > r0.total_force.z);
+}
+
+/// Counts allocations made by the current thread (to check that a step allocates nothing).
+struct CountingAlloc;
+
+thread_local! {
+    static ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+// SAFETY: forwards to the system allocator; the counter is a thread-local Cell.
+unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        // SAFETY: same layout contract as the caller's.
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: ptr was allocated by System with this layout.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+/// DESIGN.md "no allocation inside a time step": after the first step (which sizes
+/// nothing either, but factorises), steps with moving geometry, free wake, deflecting
+/// ailerons and wake truncation allocate nothing on the calling thread (serial run;
+/// with `parallel` the rayon pool's job queue may grow now and then, outside this code).
+#[test]
+fn step_does_not_allocate() {
+    let set = UvlmSettings { free_wake: true, parallel: false, ..UvlmSettings::default() };
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 4f64.to_radians(), 12, false);
+    let cs = [ControlSurfaceSpec { station_start: 3, station_end: 6, hinge_fraction: 0.75 }];
+    let mut c = rigid(w, 4, &cs);
+    let base = c.surface.clone();
+    let mut state = UvlmState::new(&c.lat, 6).expect("state");
+    let mut ws = UvlmWorkspace::new(&c.lat, 6);
+    step(&c.lat, &mut state, &inputs(&c, 10.0, &[0.0], &[0.0], 0.025), &set, &mut ws).expect("step");
+    let before = ALLOCS.with(|a| a.get());
+    for k in 1..12 {
+        for (p, p0) in c.surface.iter_mut().zip(&base) {
+            *p = p0 + Vector3::new(0.0, 0.0, 1e-3 * k as f64 * p0.x * p0.x);
+        }
+        let beta = [0.01 * k as f64];
+        step(&c.lat, &mut state, &inputs(&c, 10.0, &beta, &[0.4], 0.025), &set, &mut ws).expect("step");
+    }
+    let n = ALLOCS.with(|a| a.get()) - before;
+    println!("allocations in 11 steps: {n}, factorisations {}", ws.n_factorisations);
+    assert_eq!(n, 0);
+}
+
+/// Deflected ailerons with a free wake (the paper's set-up, coarser): the wake behind the
+/// control-surface ends stays a continuous sheet, and lift, side force and rolling moment
+/// agree with the prescribed-wake values within 1 % after 60 steps (AR 32, 4 × 16,
+/// β = ∓0.18 rad, 15-chord wake; measured in the test output).
+#[test]
+fn free_wake_with_ailerons_matches_prescribed() {
+    let n = 16;
+    let w = RigidWing {
+        span: 32.0,
+        chord: 1.0,
+        alpha: 4f64.to_radians(),
+        n_span: n,
+        cosine: false,
+        elastic_axis: 0.5,
+    };
+    let spec = [
+        ControlSurfaceSpec { station_start: 0, station_end: 2, hinge_fraction: 0.75 },
+        ControlSurfaceSpec { station_start: 14, station_end: 16, hinge_fraction: 0.75 },
+    ];
+    let c = rigid(w, 4, &spec);
+    let u = 25.0;
+    let dt = 1.0 / (4.0 * u);
+    let beta = [-0.18, 0.18];
+    let run = |free: bool| {
+        let set = UvlmSettings { free_wake: free, rho_kg_m3: 0.08891, ..UvlmSettings::default() };
+        let inp = inputs(&c, u, &beta, &[0.0, 0.0], dt);
+        let st = solve_steady(&c.lat, &inp, &set).expect("steady");
+        let mut state = UvlmState::from_steady(&c.lat, &st, &inp, 60).expect("state");
+        let mut ws = UvlmWorkspace::new(&c.lat, 60);
+        for _ in 0..60 {
+            step(&c.lat, &mut state, &inp, &set, &mut ws).expect("step");
+        }
+        (ws.forces.total_force, ws.forces.total_moment)
+    };
+    let ((fp, mp), (ff, mf)) = (run(false), run(true));
+    println!(
+        "ailerons, prescribed: L {:.3} Fx {:.4} My {:.2}; free: L {:.3} Fx {:.4} My {:.2}",
+        fp.z, fp.x, mp.y, ff.z, ff.x, mf.y
+    );
+    assert!(ff.iter().all(|x| x.is_finite()));
+    assert!(((ff.z - fp.z) / fp.z).abs() < 0.01);
+    assert!(((ff.x - fp.x) / fp.x).abs() < 0.01);
+    assert!(((mf.y - mp.y) / mp.y).abs() < 0.01);
+}
+
+/// REFERENCES.md lines 33–34, Theodorsen C(k), pitch about the quarter chord, driven through the
+/// body-frame inputs the coupling uses: the lattice is fixed in a frame A that pitches as
+/// α = α0 cos ωt, so the free stream seen in A turns with α and the frame rotation enters
+/// through `frame_angular_velocity` (the prescribed wake convects with the air velocity
+/// in A, −ω × p included). Lift (normal to the inertial free stream) against
+/// L = πρb²(Uα̇ − b a α̈) + 2πρUbC(k)[Uα + b(½ − a)α̇], a = −½. AR 1000, 16 × 8, k = 0.5,
+/// 3 cycles, 30-chord wake. Tolerance 5 % (as for plunge); measured amplitude −1.6 %,
+/// phase −3.0 %.
+#[test]
+fn theodorsen_pitch_in_body_frame() {
+    let set = UvlmSettings::default();
+    let (u, chord, m, n, k) = (1.0f64, 1.0f64, 16usize, 8usize, 0.5f64);
+    let b = chord / 2.0;
+    let omega = k * u / b;
+    let alpha0 = 1f64.to_radians();
+    let w = RigidWing::with_aspect_ratio(1000.0, chord, 0.0, n, true);
+    let c = rigid(w, m, &[]);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let steps_per_cycle = (period / (chord / (m as f64 * u))).round() as usize;
+    let dt = period / steps_per_cycle as f64;
+    let rows = wake_rows(30.0, chord, u, dt);
+    let mut state = UvlmState::new(&c.lat, rows).expect("state");
+    let mut ws = UvlmWorkspace::new(&c.lat, rows);
+    let mid = n / 2;
+    let width = c.refs[mid + 1].x - c.refs[mid - 1].x;
+    let (mut re, mut im) = (0.0, 0.0);
+    let cycles = 3;
+    for s in 1..=cycles * steps_per_cycle {
+        let t = s as f64 * dt;
+        let alpha = alpha0 * (omega * t).cos();
+        let alpha_dot = -alpha0 * omega * (omega * t).sin();
+        let mut inp = inputs(&c, u, &[], &[], dt);
+        inp.free_stream = Vector3::new(0.0, -u * alpha.cos(), u * alpha.sin());
+        inp.frame_angular_velocity = Vector3::new(alpha_dot, 0.0, 0.0);
+        step(&c.lat, &mut state, &inp, &set, &mut ws).expect("step");
+        if s > (cycles - 1) * steps_per_cycle {
+            let mut f = Vector3::zeros();
+            for i in 0..m {
+                f += ws.forces.panel[i * n + mid - 1] + ws.forces.panel[i * n + mid];
+            }
+            let l = (f.y * alpha.sin() + f.z * alpha.cos()) / width;
+            re += l * (omega * t).cos() * 2.0 / steps_per_cycle as f64;
+            im -= l * (omega * t).sin() * 2.0 / steps_per_cycle as f64;
+        }
+    }
+    let (f_c, g_c) = theodorsen_c(k);
+    let pi = std::f64::consts::PI;
+    let rho = set.rho_kg_m3;
+    let a = -0.5;
+    // α = α0 e^{iωt}: non-circulatory πρb²(iωU + b a ω²) α0 (α̈ = −ω² α),
+    // circulatory 2πρUb C(k) (U + iω b(½ − a)) α0.
+    let nc = (pi * rho * b * b * b * a * omega * omega, pi * rho * b * b * omega * u);
+    let q = (u, omega * b * (0.5 - a));
+    let circ =
+        (2.0 * pi * rho * u * b * (f_c * q.0 - g_c * q.1), 2.0 * pi * rho * u * b * (f_c * q.1 + g_c * q.0));
+    let (tr, ti) = ((nc.0 + circ.0) * alpha0, (nc.1 + circ.1) * alpha0);
+    let (am, ph) = ((re * re + im * im).sqrt(), im.atan2(re));
+    let (ta, tp) = ((tr * tr + ti * ti).sqrt(), ti.atan2(tr));
+    let (ea, ep) = ((am - ta) / ta, (ph - tp) / tp);
+    println!(
+        "Theodorsen pitch k = {k}: amplitude {:+.2} %, phase {ph:.4} vs {tp:.4} rad ({:+.2} %)",
+        100.0 * ea,
+        100.0 * ep
+    );
+    assert!(ea.abs() < 0.05 && ep.abs() < 0.05, "{ea} {ep}");
+}
+
+/// The deflection rate enters the boundary condition as the hinge-rotation velocity of the
+/// flap vertices: β̇ > 0 (trailing edge moving down) equals supplying the vertex
+/// velocities β̇ e_x × (p − h) by hand (to round-off; a full-span flap, so that no column
+/// is doubled), and raises the lift.
+#[test]
+fn deflection_rate_is_a_hinge_rotation_velocity() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(10.0, 1.0, 0.0, 20, false);
+    let spec = [ControlSurfaceSpec { station_start: 0, station_end: 20, hinge_fraction: 0.75 }];
+    let c = rigid(w, 4, &spec);
+    let rate = 2.0;
+    let with_rate = solve_steady(&c.lat, &inputs(&c, 10.0, &[0.0], &[rate], 0.0), &set).expect("steady");
+    let mut manual = rigid(w, 4, &spec);
+    let ns = manual.lat.n_stations;
+    let hr = manual.lat.hinge_row.expect("hinge");
+    for j in 0..ns {
+        let h = manual.surface[hr * ns + j];
+        for i in (hr + 1)..=manual.lat.m {
+            let p = manual.surface[i * ns + j];
+            manual.vel[i * ns + j] = Vector3::x().cross(&(p - h)) * rate;
+        }
+    }
+    let by_hand =
+        solve_steady(&manual.lat, &inputs(&manual, 10.0, &[0.0], &[0.0], 0.0), &set).expect("steady");
+    let (lr, lm) = (with_rate.forces.total_force.z, by_hand.forces.total_force.z);
+    println!("deflection rate: lift {lr:.9} (β̇) vs {lm:.9} (vertex velocities)");
+    assert!(lr > 1.0);
+    assert!(((lr - lm) / lr).abs() < 1e-12);
+}
+
+/// Thin-aerofoil theory: the lift of a flat plate acts at the quarter chord. AR 1000
+/// plate (2-D-like midspan section), 8 × 8, stations on the quarter-chord line: the
+/// midspan station's pitching moment about its reference point is below 0.5 % of L c
+/// (measured 1.5e-7 c).
+#[test]
+fn flat_plate_centre_of_pressure_at_quarter_chord() {
+    let set = UvlmSettings::default();
+    let (m, n) = (8, 8);
+    let c = rigid(RigidWing::with_aspect_ratio(1000.0, 1.0, 2f64.to_radians(), n, true), m, &[]);
+    let sol = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set).expect("steady");
+    let mid = n / 2;
+    let (f, mo) = (sol.forces.station_force[mid], sol.forces.station_moment[mid]);
+    let x_cp = mo.x / f.norm();
+    println!("centre of pressure offset from c/4: {:.3e} c", x_cp);
+    assert!(x_cp.abs() < 5e-3);
+}
+
+/// Degenerate input is a status, not a panic: a wing of zero chord gives a singular AIC
+/// error, a NaN position too, mismatched arrays an input-size error.
+#[test]
+fn degenerate_inputs_are_errors() {
+    let set = UvlmSettings::default();
+    let w = RigidWing::with_aspect_ratio(8.0, 1.0, 0.05, 8, false);
+    let mut sections = w.sections();
+    for s in sections.iter_mut() {
+        s.chord = 0.0;
+    }
+    let lat = Lattice::new(4, &sections, &[]).expect("lattice");
+    let nv = (lat.m + 1) * sections.len();
+    let mut surface = vec![Vector3::zeros(); nv];
+    lat.surface_from_sections(&sections, &mut surface);
+    let refs: Vec<_> = sections.iter().map(|s| s.position).collect();
+    let c = Case { lat, surface, vel: vec![Vector3::zeros(); nv], refs, area: 1.0 };
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::SingularAic)), "{r:?}");
+    let mut c = rigid(w, 4, &[]);
+    c.surface[3].x = f64::NAN;
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[], &[], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::SingularAic)), "{r:?}");
+    let c = rigid(w, 4, &[]);
+    let r = solve_steady(&c.lat, &inputs(&c, 10.0, &[0.1], &[0.0], 0.0), &set);
+    assert!(matches!(r, Err(flexwing::uvlm::UvlmError::InputSize(_))), "{r:?}");
 }

@@ -31,6 +31,7 @@ pub fn solve_steady(
     settings: &UvlmSettings,
 ) -> Result<SteadySolution, UvlmError> {
     inputs.check(lat)?;
+    settings.validate()?;
     let m = lat.m;
     let nc = lat.n_panel_columns();
     let nvc = nc + 1;
@@ -60,7 +61,7 @@ pub fn solve_steady(
         grid.set(m + 1, c, &(te + dir * length));
     }
     let mut lu = AicLu::new(n_act);
-    assemble(lat, &geo, &grid, m + 1, settings.core_radius, &mut lu.a);
+    assemble(lat, &geo, &grid, m + 1, settings.core_radius_m, settings.parallel, &mut lu.a);
     lu.factor()?;
     let mut rhs = vec![0.0; n_act];
     for (u, r) in rhs.iter_mut().enumerate() {
@@ -73,9 +74,7 @@ pub fn solve_steady(
     let mut g_all = vec![0.0; (m + 1) * nc];
     for i in 0..m {
         for pc in 0..nc {
-            if let Some(u) = lat.unknown(i, pc) {
-                g_all[i * nc + pc] = gamma[u];
-            }
+            g_all[i * nc + pc] = lat.ring_gamma(i, pc, &gamma);
         }
     }
     let (bound, wake) = g_all.split_at_mut(m * nc);
@@ -86,14 +85,14 @@ pub fn solve_steady(
     let mut forces = AeroForces::new(lat);
     let air = |p: &Vector3<f64>| inputs.air(p, 0.0);
     let finp = ForceInputs {
-        rho: settings.rho,
+        rho: settings.rho_kg_m3,
         gamma: &g_all[..m * nc],
         gamma_wake0: &g_all[m * nc..],
         gamma_dot: None,
         sources: &sources,
         air: &air,
         reference_points: inputs.reference_points,
-        core_radius: settings.core_radius,
+        core_radius: settings.core_radius_m,
         parallel: settings.parallel,
         kernel: settings.kernel,
     };

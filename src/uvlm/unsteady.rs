@@ -1,4 +1,4 @@
-//! The unsteady step (Katz & Plotkin 2001, §13.12; Murua, Palacios & Graham 2012):
+//! The unsteady step (Katz & Plotkin 2001, ch. 13; Murua, Palacios & Graham 2012):
 //! convect the wake (prescribed: air velocity of the free stream and frame motion; free:
 //! plus all induced velocities), shed the trailing-edge row (the new wake ring carries the
 //! previous trailing-edge circulation), truncate at `max_wake` rows, rebuild the bound
@@ -88,9 +88,7 @@ impl UvlmState {
         }
         for i in 0..m {
             for pc in 0..nc {
-                if let Some(u) = lat.unknown(i, pc) {
-                    s.gamma[i * nc + pc] = sol.gamma[u];
-                }
+                s.gamma[i * nc + pc] = lat.ring_gamma(i, pc, &sol.gamma);
             }
         }
         for r in 0..max_wake {
@@ -161,6 +159,14 @@ impl UvlmWorkspace {
 
 /// Advance `state` by `inputs.dt` to the configuration in `inputs` (at the new time).
 /// The forces at the new time are left in `ws.forces`.
+///
+/// dΓ/dt is the second-order backward difference `(3Γⁿ⁺¹ − 4Γⁿ + Γⁿ⁻¹)/(2 dt)`, which
+/// assumes a constant `dt`. After an impulsive start from [`UvlmState::new`] (Γ = 0 before
+/// t = 0) the first two steps carry the added-mass impulse of the start and its BDF2
+/// overshoot; start from [`UvlmState::from_steady`] to avoid it.
+///
+/// Errors: size mismatches, a non-positive `dt`, a singular AIC matrix, or a non-finite
+/// solution (the state is then not usable).
 pub fn step(
     lat: &Lattice,
     state: &mut UvlmState,
@@ -169,6 +175,7 @@ pub fn step(
     ws: &mut UvlmWorkspace,
 ) -> Result<(), UvlmError> {
     inputs.check(lat)?;
+    settings.validate()?;
     if state.grid.cols != lat.columns.len() || state.gamma_bound.len() != lat.n_active() {
         return Err(UvlmError::InputSize("state does not match the lattice".into()));
     }
@@ -184,7 +191,7 @@ pub fn step(
     let dt = inputs.dt;
     let t_old = state.time;
     let t_new = t_old + dt;
-    let delta = settings.core_radius;
+    let delta = settings.core_radius_m;
 
     // Bound geometry at the new time (needed first for an impulsive start).
     ws.geo.update(lat, inputs.surface, inputs.surface_velocity, inputs.deflection, inputs.deflection_rate);
@@ -234,7 +241,7 @@ pub fn step(
 
     // 3. AIC, refactorised only when the bound geometry changed.
     if !ws.aic_valid || ws.aic_surface != ws.geo.surface {
-        assemble(lat, &ws.geo, &state.grid, m, delta, &mut ws.aic.a);
+        assemble(lat, &ws.geo, &state.grid, m, delta, settings.parallel, &mut ws.aic.a);
         ws.aic_valid = false;
         ws.aic.factor()?;
         ws.aic_valid = true;
@@ -277,10 +284,7 @@ pub fn step(
     state.gamma_bound.copy_from_slice(&ws.rhs);
     for i in 0..m {
         for pc in 0..nc {
-            state.gamma[i * nc + pc] = match lat.unknown(i, pc) {
-                Some(u) => ws.rhs[u],
-                None => 0.0,
-            };
+            state.gamma[i * nc + pc] = lat.ring_gamma(i, pc, &ws.rhs);
         }
     }
 
@@ -289,7 +293,7 @@ pub fn step(
     push_edges(&state.grid, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
     let air = |p: &Vector3<f64>| inputs.air(p, t_new);
     let finp = ForceInputs {
-        rho: settings.rho,
+        rho: settings.rho_kg_m3,
         gamma: &state.gamma[..m * nc],
         gamma_wake0: &state.gamma[m * nc..(m + 1) * nc],
         gamma_dot: Some(&ws.gamma_dot),
@@ -303,5 +307,9 @@ pub fn step(
     evaluate(lat, &ws.geo, &finp, &mut ws.fws, &mut ws.forces);
     state.time = t_new;
     state.step += 1;
+    let f = ws.forces.total_force;
+    if !(f.x.is_finite() && f.y.is_finite() && f.z.is_finite()) {
+        return Err(UvlmError::NonFinite(state.step));
+    }
     Ok(())
 }
