@@ -193,6 +193,24 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "unknown variant `modall`",
     ),
     (
+        "study: bad\nkind: modal\nwing: {}\nsweep:\n  product:\n    flight.speed_mps: [20.0, 25.0]\n",
+        ":6:23:",
+        "flight",
+        "section `flight` is not used by kind `modal`; remove it (set by sweep.product)",
+    ),
+    (
+        "study: 2026_roll\nkind: modal\nwing: {}\n",
+        ":1:8:",
+        "study",
+        "expected a name starting with a letter",
+    ),
+    (
+        "study: bad\nkind: modal\nwing:\n  preset: custom\n  semi_span_m: 16.0\n",
+        ":4:3:",
+        "wing.chord_m",
+        "a custom wing needs this field",
+    ),
+    (
         "study: bad\nkind: modal\nwing: {}\nflight:\n  speed_mps: 25.0\n",
         ":5:3:",
         "flight",

@@ -232,4 +232,18 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     assert_eq!(runs.height(), 4);
     let modes = lake::read::collect(lake::read::scan(&out, Table::Modes).unwrap()).unwrap();
     assert_eq!(modes.height(), 9);
+
+    // A forced re-run that writes fewer tables leaves no rows of the earlier attempt.
+    let fail =
+        |_: &ResolvedTask, _: &mut dyn TaskSink, _: &dyn Progress| TaskOutcome::Failed("no".into());
+    let summary = runner::run_with(&study, &force, &fail).unwrap();
+    assert_eq!(summary.failed(), 4);
+    let modes_dir = lake::partition_dir(&out, Table::Modes, "lake_test");
+    assert_eq!(
+        std::fs::read_dir(&modes_dir).unwrap().count(),
+        0,
+        "old modes parts removed"
+    );
+    let runs = lake::read::collect(lake::read::scan(&out, Table::Runs).unwrap()).unwrap();
+    assert_eq!(strs(&runs, "status"), ["failed"; 4]);
 }

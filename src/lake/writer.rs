@@ -124,3 +124,26 @@ pub fn remove_leftovers(out: &Path, study: &str, task_id: &str) {
         }
     }
 }
+
+/// Remove every part of `task_id` (runs part first, so that the task counts as unfinished
+/// from the first removal on), before the task runs again: a re-run that writes fewer tables
+/// must not leave rows of an earlier attempt.
+pub fn remove_task_parts(out: &Path, study: &str, task_id: &str) -> Result<(), LakeError> {
+    let mut tables = Table::ALL.to_vec();
+    tables.rotate_right(1); // runs (last in ALL) first
+    for table in tables {
+        let path = part_path(out, table, study, task_id);
+        match fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(source) => {
+                return Err(LakeError::Io {
+                    op: "remove",
+                    path,
+                    source,
+                });
+            }
+        }
+    }
+    Ok(())
+}

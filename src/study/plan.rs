@@ -173,8 +173,7 @@ pub fn explain(
                 Some(e) => format!("runs part exists (status {}: {e})", r.status),
             };
             (TaskState::Done, reason)
-        } else if let Some((r, why)) = stale_match(task, &records, &planned) {
-            let _ = r;
+        } else if let Some((_, why)) = stale_match(task, &records, &planned) {
             (TaskState::Stale, why)
         } else {
             (TaskState::Pending, "no result yet".to_owned())
@@ -273,4 +272,60 @@ pub fn table(study: &Study, shard_count: usize) -> String {
         let _ = writeln!(s, "{:>5}  {:<16}  {:>5}  {}", t.index, t.id, sh, t.label());
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
+        move |k| {
+            vars.iter()
+                .find(|(n, _)| *n == k)
+                .map(|(_, v)| (*v).to_owned())
+        }
+    }
+
+    #[test]
+    fn shard_sources_and_their_precedence() {
+        let none = env(&[]);
+        assert_eq!(Shard::from_env(None, None, &none), Ok(Shard::ALL));
+        assert_eq!(
+            Shard::from_env(Some("2/5"), None, &none),
+            Ok(Shard { index: 2, count: 5 })
+        );
+        assert!(Shard::from_env(Some("5/5"), None, &none).is_err());
+        assert!(Shard::from_env(Some("x"), None, &none).is_err());
+        assert!(
+            Shard::from_env(None, Some(4), &none).is_err(),
+            "--shard-count alone"
+        );
+        let slurm = env(&[
+            ("SLURM_ARRAY_TASK_ID", "7"),
+            ("SLURM_ARRAY_TASK_MIN", "5"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ]);
+        assert_eq!(
+            Shard::from_env(None, None, &slurm),
+            Ok(Shard { index: 2, count: 4 })
+        );
+        assert_eq!(
+            Shard::from_env(Some("0/2"), None, &slurm),
+            Ok(Shard { index: 0, count: 2 }),
+            "flag wins"
+        );
+        let k8s = env(&[("JOB_COMPLETION_INDEX", "3")]);
+        assert!(
+            Shard::from_env(None, None, &k8s).is_err(),
+            "needs --shard-count"
+        );
+        assert_eq!(
+            Shard::from_env(None, Some(8), &k8s),
+            Ok(Shard { index: 3, count: 8 })
+        );
+        assert!(
+            Shard::from_env(None, Some(3), &k8s).is_err(),
+            "index out of range"
+        );
+    }
 }

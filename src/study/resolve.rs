@@ -206,7 +206,15 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
                         )
                     );
                 }
-                None => push!(issue.path.clone(), &issue.path, issue.message),
+                // A section or mapping created by a sweep points at that sweep entry.
+                None => match axes.iter().find(|a| a.target.starts_with(&issue.path)) {
+                    Some(a) => push!(
+                        issue.path.clone(),
+                        &a.at,
+                        format!("{} (set by sweep.{})", issue.message, a.group)
+                    ),
+                    None => push!(issue.path.clone(), &issue.path, issue.message),
+                },
             }
         }
         let config = resolve(&spec_i);

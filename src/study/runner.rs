@@ -251,6 +251,17 @@ fn run_one(
         std::thread::sleep(opts.delay);
     }
     lake::writer::remove_leftovers(&opts.out, &study.spec.study, &task.id);
+    if let Err(e) = lake::writer::remove_task_parts(&opts.out, &study.spec.study, &task.id) {
+        let reason = Some(format!("cannot clear the previous attempt: {e}"));
+        return TaskReport {
+            task_id: task.id.clone(),
+            index: task.index,
+            status: "failed".into(),
+            reason,
+            skipped: false,
+            wall_s: 0.0,
+        };
+    }
     let start = Instant::now();
     let mut recorder = TaskRecorder::new(task);
     let progress = BarProgress(bar);

@@ -35,7 +35,7 @@ impl ModeRow {
             mode,
             freq_hz,
             damping_ratio: z,
-            real: -z * omega,
+            real: 0.0 - z * omega, // 0.0, not -0.0, when undamped
             imag: omega * (1.0 - z * z).max(0.0).sqrt(),
         }
     }

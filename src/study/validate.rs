@@ -149,8 +149,6 @@ pub fn validate(spec: &StudySpec) -> Issues {
     wing(&mut is, &root.key("wing"), &spec.wing);
     if let Some(f) = &spec.flight {
         flight(&mut is, &root.key("flight"), f, spec.kind);
-    } else if spec.kind == AnalysisKind::Trim {
-        // Reported above as a missing section.
     }
     if let Some(a) = &spec.aero {
         let at = root.key("aero");
