@@ -12,6 +12,23 @@ use clap::{Parser, Subcommand};
 use crate::study::plan::{self, Shard};
 use crate::study::runner::{self, Display, RunOptions};
 
+/// Write to stdout; a closed pipe (`flexwing plan ... | head`) is not an error.
+fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}
+
+macro_rules! out {
+    ($($t:tt)*) => { emit(&format!($($t)*))? };
+}
+
+macro_rules! outln {
+    ($($t:tt)*) => { emit(&(format!($($t)*) + "\n"))? };
+}
+
 /// flexwing: nonlinear aeroelastic simulation and optimal manoeuvres of very flexible wings.
 #[derive(Debug, Parser)]
 #[command(name = "flexwing", version, about)]
@@ -110,7 +127,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
             let mut bad = false;
             for file in files {
                 match crate::study::load(&file) {
-                    Ok(study) => println!(
+                    Ok(study) => outln!(
                         "{}: ok, {} tasks ({})",
                         file.display(),
                         study.tasks.len(),
@@ -148,10 +165,10 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                     .map(|(_, r)| r)
                     .collect();
                 if json {
-                    println!("{}", serde_json::to_string_pretty(&rows)?);
+                    outln!("{}", serde_json::to_string_pretty(&rows)?);
                 } else {
                     let count = |s: plan::TaskState| rows.iter().filter(|r| r.state == s).count();
-                    println!(
+                    outln!(
                         "study {}: {} tasks: {} done, {} pending, {} stale (lake {})",
                         study.spec.study,
                         rows.len(),
@@ -164,9 +181,13 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                         let state = serde_json::to_value(&r.state)?;
                         let state = state.as_str().unwrap_or("?");
                         let label = study.tasks[r.index].label();
-                        println!(
+                        outln!(
                             "{:>5}  {}  {:<7}  {}  -- {}",
-                            r.index, r.task_id, state, label, r.reason
+                            r.index,
+                            r.task_id,
+                            state,
+                            label,
+                            r.reason
                         );
                     }
                 }
@@ -182,9 +203,9 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
                         })
                     })
                     .collect();
-                println!("{}", serde_json::to_string_pretty(&rows)?);
+                outln!("{}", serde_json::to_string_pretty(&rows)?);
             } else {
-                print!("{}", plan::table(&study, shard.count));
+                out!("{}", plan::table(&study, shard.count));
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -228,15 +249,15 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
             })
         }
         Command::Schema => {
-            print!("{}", crate::study::json_schema());
+            out!("{}", crate::study::json_schema());
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { target, json } => {
             let report = crate::bench::run(target)?;
             if json {
-                println!("{}", serde_json::to_string_pretty(&report.to_json())?);
+                outln!("{}", serde_json::to_string_pretty(&report.to_json())?);
             } else {
-                print!("{}", report.to_table());
+                out!("{}", report.to_table());
             }
             Ok(ExitCode::SUCCESS)
         }

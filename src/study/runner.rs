@@ -174,11 +174,12 @@ pub fn run_with(
             .map(|&slot| {
                 let task = tasks[slot];
                 let bar = bars.as_ref().map(|(multi, _)| {
-                    let b = multi.add(ProgressBar::new(0));
+                    let b = multi.add(ProgressBar::new_spinner());
                     b.set_style(
-                        ProgressStyle::with_template("  {prefix} [{bar:20}] {pos}/{len} {msg}")
-                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                        ProgressStyle::with_template("  {spinner} {prefix} {msg}")
+                            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
                     );
+                    b.enable_steady_tick(Duration::from_millis(200));
                     b.set_prefix(format!("{} {}", &task.id, task.config.kind.as_str()));
                     b.set_message(task.label());
                     b
@@ -230,6 +231,10 @@ struct BarProgress<'a>(Option<&'a ProgressBar>);
 impl Progress for BarProgress<'_> {
     fn set_total(&self, total: u64) {
         if let Some(b) = self.0 {
+            b.set_style(
+                ProgressStyle::with_template("  {prefix} [{bar:20}] {pos}/{len} {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
             b.set_length(total);
         }
     }
