@@ -8,6 +8,8 @@
 //! Frames (as in the paper): G global, A body-attached, B local beam frame. SI units inside.
 //!
 //! The numerics (`math`, `beam`, ...) never do I/O; solvers report through sinks.
+//! `study` turns YAML study files into tasks and runs them; `lake` writes and reads the
+//! Parquet data lake (see the README).
 
 pub mod beam;
 pub mod bench;
