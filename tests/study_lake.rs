@@ -99,6 +99,15 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
             .contains("solver blew up at sigma = 3")
     );
 
+    // A half-written part (what a kill during a write leaves) is invisible to every reader.
+    let runs_dir = lake::partition_dir(&out, Table::Runs, "lake_test");
+    std::fs::write(
+        runs_dir.join(".part-0123456789abcdef.parquet.999.tmp"),
+        b"PAR1 half written",
+    )
+    .unwrap();
+    assert_eq!(lake::index::runs(&out, "lake_test").unwrap().len(), 4);
+
     // runs: one row per task, parameters as typed columns, study from the hive path.
     let runs = lake::read::collect(
         lake::read::scan(&out, Table::Runs)
