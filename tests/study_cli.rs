@@ -454,6 +454,37 @@ fn unimplemented_kinds_are_recorded_as_failed_and_the_run_goes_on() {
             Some("analysis kind not yet implemented")
         );
     }
+    // The runs table carries the resolved parameters as typed columns (defaults filled in).
+    let runs = flexwing::lake::read::collect(
+        flexwing::lake::read::scan(&lake, flexwing::lake::Table::Runs)
+            .unwrap()
+            .sort(["stiffness_factor", "sideslip"], Default::default()),
+    )
+    .unwrap();
+    let f64s = |c: &str| -> Vec<Option<f64>> {
+        let ca = runs.column(c).unwrap().f64().unwrap();
+        (0..ca.len()).map(|i| ca.get(i)).collect()
+    };
+    assert_eq!(
+        f64s("stiffness_factor"),
+        [1.0, 1.0, 2.0, 2.0, 3.0, 3.0].map(Some)
+    );
+    assert_eq!(f64s("speed_mps"), [Some(25.0); 6]);
+    assert_eq!(f64s("trim_lift_n"), [Some(488.0); 6]);
+    assert_eq!(f64s("pitch_deg"), [None; 6], "trimmed, so no fixed pitch");
+    assert_eq!(
+        f64s("dt_s"),
+        [Some(0.01); 6],
+        "chord / (chordwise_panels * speed) = 1 / (4 * 25)"
+    );
+    assert_eq!(f64s("altitude_m"), [Some(20000.0); 6]);
+    assert_eq!(f64s("tip_force_z_n"), [None; 6], "no loads in a manoeuvre");
+    let ca = runs.column("sideslip").unwrap().bool().unwrap();
+    let sideslip: Vec<Option<bool>> = (0..ca.len()).map(|i| ca.get(i)).collect();
+    assert_eq!(sideslip, [false, true, false, true, false, true].map(Some));
+    let ca = runs.column("elements").unwrap().i64().unwrap();
+    let elements: Vec<Option<i64>> = (0..ca.len()).map(|i| ca.get(i)).collect();
+    assert_eq!(elements, [Some(32); 6]);
     // Recorded failures are finished tasks: skipped on re-run, still reported in the exit code.
     let out = flexwing(&["run", s(&file), "--out", s(&lake)]);
     assert_eq!(out.status.code(), Some(1));
