@@ -29,7 +29,8 @@ fn roll_manoeuvre(
     let dt = 1.0 / (panels as f64 * 25.0);
     let rows = wake_rows(10.0, 1.0, 25.0, dt);
     // Trim with the frozen wake of the dynamic run, so that it starts in equilibrium.
-    let uvlm = UvlmSettings { steady_wake_length: Some(rows as f64 * 25.0 * dt), ..UvlmSettings::default() };
+    let uvlm =
+        UvlmSettings { steady_wake_length_m: Some(rows as f64 * 25.0 * dt), ..UvlmSettings::default() };
     let t =
         trim(&model, 25.0, rho, 488.0, &uvlm, &StaticCouplingSettings::default(), &TrimSettings::default())
             .unwrap();

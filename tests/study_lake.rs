@@ -79,6 +79,11 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     assert_eq!(status, ["ok", "ok", "failed", "diverged"]);
     assert!(summary.tasks[2].reason.as_deref().unwrap().contains("solver blew up at sigma = 3"));
 
+    // A half-written part (what a kill during a write leaves) is invisible to every reader.
+    let runs_dir = lake::partition_dir(&out, Table::Runs, "lake_test");
+    std::fs::write(runs_dir.join(".part-0123456789abcdef.parquet.999.tmp"), b"PAR1 half written").unwrap();
+    assert_eq!(lake::index::runs(&out, "lake_test").unwrap().len(), 4);
+
     // runs: one row per task, parameters as typed columns, study from the hive path.
     let runs = lake::read::collect(
         lake::read::scan(&out, Table::Runs).unwrap().sort(["stiffness_factor"], Default::default()),
@@ -154,4 +159,13 @@ fn failures_are_recorded_and_the_lake_reads_back_with_polars() {
     assert_eq!(runs.height(), 4);
     let modes = lake::read::collect(lake::read::scan(&out, Table::Modes).unwrap()).unwrap();
     assert_eq!(modes.height(), 9);
+
+    // A forced re-run that writes fewer tables leaves no rows of the earlier attempt.
+    let fail = |_: &ResolvedTask, _: &mut dyn TaskSink, _: &dyn Progress| TaskOutcome::Failed("no".into());
+    let summary = runner::run_with(&study, &force, &fail).unwrap();
+    assert_eq!(summary.failed(), 4);
+    let modes_dir = lake::partition_dir(&out, Table::Modes, "lake_test");
+    assert_eq!(std::fs::read_dir(&modes_dir).unwrap().count(), 0, "old modes parts removed");
+    let runs = lake::read::collect(lake::read::scan(&out, Table::Runs).unwrap()).unwrap();
+    assert_eq!(strs(&runs, "status"), ["failed"; 4]);
 }

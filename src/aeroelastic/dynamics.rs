@@ -155,7 +155,7 @@ impl<'m> AeroelasticSimulation<'m> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(AeroelasticError::InvalidSettings(format!("time step must be positive, got {dt}")));
         }
-        let uvlm_settings = UvlmSettings { rho: flight.density_kg_m3, ..uvlm_settings };
+        let uvlm_settings = UvlmSettings { rho_kg_m3: flight.density_kg_m3, ..uvlm_settings };
         let mut beam = equilibrium.clone();
         beam.body.attitude = flight.attitude();
         beam.qd.iter_mut().for_each(|v| *v = 0.0);

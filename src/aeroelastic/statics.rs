@@ -125,7 +125,7 @@ pub fn steady_forces(
         gust: None,
         dt: 1.0,
     };
-    let settings = UvlmSettings { rho: flight.density_kg_m3, free_wake: false, ..*uvlm };
+    let settings = UvlmSettings { rho_kg_m3: flight.density_kg_m3, free_wake: false, ..*uvlm };
     Ok(solve_steady(lat, &inputs, &settings)?.forces)
 }
 

@@ -167,11 +167,12 @@ pub fn run_with(study: &Study, opts: &RunOptions, execute: &Executor) -> Result<
             .map(|&slot| {
                 let task = tasks[slot];
                 let bar = bars.as_ref().map(|(multi, _)| {
-                    let b = multi.add(ProgressBar::new(0));
+                    let b = multi.add(ProgressBar::new_spinner());
                     b.set_style(
-                        ProgressStyle::with_template("  {prefix} [{bar:20}] {pos}/{len} {msg}")
-                            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                        ProgressStyle::with_template("  {spinner} {prefix} {msg}")
+                            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
                     );
+                    b.enable_steady_tick(Duration::from_millis(200));
                     b.set_prefix(format!("{} {}", &task.id, task.config.kind.as_str()));
                     b.set_message(task.label());
                     b
@@ -217,6 +218,10 @@ struct BarProgress<'a>(Option<&'a ProgressBar>);
 impl Progress for BarProgress<'_> {
     fn set_total(&self, total: u64) {
         if let Some(b) = self.0 {
+            b.set_style(
+                ProgressStyle::with_template("  {prefix} [{bar:20}] {pos}/{len} {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
             b.set_length(total);
         }
     }
@@ -238,6 +243,17 @@ fn run_one(
         std::thread::sleep(opts.delay);
     }
     lake::writer::remove_leftovers(&opts.out, &study.spec.study, &task.id);
+    if let Err(e) = lake::writer::remove_task_parts(&opts.out, &study.spec.study, &task.id) {
+        let reason = Some(format!("cannot clear the previous attempt: {e}"));
+        return TaskReport {
+            task_id: task.id.clone(),
+            index: task.index,
+            status: "failed".into(),
+            reason,
+            skipped: false,
+            wall_s: 0.0,
+        };
+    }
     let start = Instant::now();
     let mut recorder = TaskRecorder::new(task);
     let progress = BarProgress(bar);

@@ -97,7 +97,7 @@ pub struct UvlmSettings {
     /// Length of the frozen wake of the steady solution (m), overriding
     /// `steady_wake_factor`: the wake of an unsteady run started from the steady one, so that
     /// the start is in equilibrium. Default `None`.
-    pub steady_wake_length: Option<f64>,
+    pub steady_wake_length_m: Option<f64>,
     /// Run the Biot–Savart kernel on the rayon pool. Default true.
     pub parallel: bool,
     /// Biot–Savart block kernel. Default [`biot_savart::Kernel::Refined`].
@@ -111,7 +111,7 @@ impl Default for UvlmSettings {
             core_radius_m: 1e-4,
             free_wake: false,
             steady_wake_factor: 1000.0,
-            steady_wake_length: None,
+            steady_wake_length_m: None,
             parallel: true,
             kernel: biot_savart::Kernel::Refined,
         }

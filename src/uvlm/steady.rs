@@ -45,7 +45,7 @@ pub fn solve_steady(
         hi = hi.sup(p);
     }
     let length = settings
-        .steady_wake_length
+        .steady_wake_length_m
         .unwrap_or_else(|| settings.steady_wake_factor * (hi - lo).norm().max(f64::MIN_POSITIVE));
     let mut grid = VertexGrid::new(m + 2, nvc);
     for i in 0..=m {
