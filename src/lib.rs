@@ -29,6 +29,9 @@ pub enum Error {
     /// A beam model or solver error.
     #[error(transparent)]
     Beam(#[from] beam::BeamError),
+    /// A benchmark could not run.
+    #[error("benchmark: {0}")]
+    Bench(String),
     /// A UVLM model or solver error.
     #[error(transparent)]
     Uvlm(#[from] uvlm::UvlmError),

@@ -9,9 +9,14 @@
 //! One step t_n → t_{n+1} (`k` the sub-iteration, `L` the nodal loads):
 //! 1. beam: Newmark step from t_n with `L_k` → state `s_k(t_{n+1})`;
 //! 2. UVLM: step from t_n to the lattice of `s_k` (positions, velocities, ailerons) → `L̃_k`;
-//! 3. `ε = ‖L̃_k − L_k‖ / ‖L̃_k‖`; stop when `ε ≤ tol`, else `L_{k+1} = L_k + ω (L̃_k − L_k)`.
+//! 3. `ε = ‖L̃_k − L_k‖ / ‖L̃_k‖`; stop when `ε ≤ tol`, else `L_{k+1} = L_k + ω_k (L̃_k − L_k)`
+//!    with Aitken's dynamic relaxation factor ω_k (starting from the set relaxation).
+//!
+//! The first iterate `L_0` extrapolates the loads of the last two steps linearly.
 //!
 //! The loose option is a single pass (`max_iterations = 1`).
+
+use std::time::Instant;
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -119,6 +124,17 @@ pub enum StepStatus {
     Diverged(String),
 }
 
+/// Wall time spent in the parts of the time marching (s).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timing {
+    /// Structural (Newmark) steps, all sub-iterations.
+    pub beam_s: f64,
+    /// UVLM steps, all sub-iterations.
+    pub uvlm_s: f64,
+    /// Whole steps (the rest is the coupling: lattice geometry, load transfer, copies).
+    pub total_s: f64,
+}
+
 /// A running coupled simulation (explicit state, no hidden globals).
 pub struct AeroelasticSimulation<'m> {
     model: &'m AeroelasticModel,
@@ -133,10 +149,13 @@ pub struct AeroelasticSimulation<'m> {
     workspace: UvlmWorkspace,
     newmark: Newmark,
     loads: Vec<NodalLoad>,
+    previous_loads: Option<Vec<NodalLoad>>,
     forces: AeroForces,
     attitude0: Quaternion,
     aileron: (f64, f64),
     fsi_iterations: usize,
+    /// Accumulated wall time of the steps.
+    pub timing: Timing,
 }
 
 impl<'m> AeroelasticSimulation<'m> {
@@ -185,9 +204,11 @@ impl<'m> AeroelasticSimulation<'m> {
             workspace,
             newmark,
             loads,
+            previous_loads: None,
             forces: steady.forces,
             aileron: (0.0, 0.0),
             fsi_iterations: 0,
+            timing: Timing::default(),
         })
     }
 
@@ -208,18 +229,43 @@ impl<'m> AeroelasticSimulation<'m> {
 
     /// Advance one step with the aileron input.
     pub fn step(&mut self, input: &dyn AileronInput) -> Result<StepStatus, AeroelasticError> {
+        let start = Instant::now();
+        let status = self.step_inner(input);
+        self.timing.total_s += start.elapsed().as_secs_f64();
+        status
+    }
+
+    fn step_inner(&mut self, input: &dyn AileronInput) -> Result<StepStatus, AeroelasticError> {
         let t_new = self.time() + self.dt;
         let aileron = input.pair(t_new);
         let aileron_rate = input.pair_rate(t_new);
         let (beam_n, uvlm_n) = (self.beam.clone(), self.uvlm.clone());
-        let mut loads = self.loads.clone();
+        // Predictor: the loads extrapolated linearly from the last two steps.
+        let mut loads: Vec<NodalLoad> = match &self.previous_loads {
+            Some(prev) => self
+                .loads
+                .iter()
+                .zip(prev)
+                .map(|(l, p)| NodalLoad {
+                    force: l.force * 2.0 - p.force,
+                    moment: l.moment * 2.0 - p.moment,
+                    ..*l
+                })
+                .collect(),
+            None => self.loads.clone(),
+        };
         let mut converged = false;
         let mut last_change = f64::NAN;
+        // Aitken's dynamic relaxation: ω_k = −ω_{k−1} r_{k−1}·(r_k − r_{k−1}) / |r_k − r_{k−1}|².
+        let mut omega = self.settings.relaxation;
+        let mut last_residual: Option<Vec<f64>> = None;
         for k in 1..=self.settings.max_iterations {
             self.fsi_iterations = k;
             let mut beam = beam_n.clone();
             let inputs = StepInputs { loads: &loads, prescribed_body: BodyKinematics::at_rest() };
+            let clock = Instant::now();
             let report = self.newmark.step(&self.model.beam, &mut beam, self.dt, &inputs)?;
+            self.timing.beam_s += clock.elapsed().as_secs_f64();
             if report.status != SolveStatus::Converged {
                 return Ok(StepStatus::Diverged(format!(
                     "structural step at t = {t_new:.4} s: {:?} after {} iterations{}",
@@ -231,6 +277,7 @@ impl<'m> AeroelasticSimulation<'m> {
             let mut uvlm = uvlm_n.clone();
             let motion = LatticeMotion::of(self.model, &beam, &self.flight, aileron, aileron_rate);
             let inputs = motion.inputs(self.dt);
+            let clock = Instant::now();
             crate::uvlm::step(
                 &self.model.lattice,
                 &mut uvlm,
@@ -238,6 +285,7 @@ impl<'m> AeroelasticSimulation<'m> {
                 &self.uvlm_settings,
                 &mut self.workspace,
             )?;
+            self.timing.uvlm_s += clock.elapsed().as_secs_f64();
             let new_loads = nodal_loads(&self.workspace.forces);
             let change = load_change(&loads, &new_loads);
             last_change = change;
@@ -249,7 +297,18 @@ impl<'m> AeroelasticSimulation<'m> {
                 loads = new_loads;
                 break;
             }
-            let w = self.settings.relaxation;
+            let residual = flatten_difference(&loads, &new_loads);
+            if let Some(prev) = &last_residual {
+                let (mut num, mut den) = (0.0, 0.0);
+                for (r, p) in residual.iter().zip(prev) {
+                    num += p * (r - p);
+                    den += (r - p) * (r - p);
+                }
+                if den > 0.0 {
+                    omega = (-omega * num / den).clamp(0.05, 1.5);
+                }
+            }
+            let w = omega;
             loads = loads
                 .iter()
                 .zip(&new_loads)
@@ -259,8 +318,9 @@ impl<'m> AeroelasticSimulation<'m> {
                     ..*new
                 })
                 .collect();
+            last_residual = Some(residual);
         }
-        self.loads = loads;
+        self.previous_loads = Some(std::mem::replace(&mut self.loads, loads));
         self.aileron = aileron;
         if !converged {
             return Ok(StepStatus::Diverged(format!(
@@ -327,6 +387,17 @@ fn sideslip(dofs: &BodyDofs, state: &BeamState) -> (f64, Option<usize>) {
         }
     }
     (0.0, None)
+}
+
+/// `new − old` of two load sets, flattened (forces and moments).
+fn flatten_difference(old: &[NodalLoad], new: &[NodalLoad]) -> Vec<f64> {
+    old.iter()
+        .zip(new)
+        .flat_map(|(o, n)| {
+            let (df, dm) = (n.force - o.force, n.moment - o.moment);
+            [df.x, df.y, df.z, dm.x, dm.y, dm.z]
+        })
+        .collect()
 }
 
 /// Relative change between two load sets: ‖new − old‖ / ‖new‖ over forces and moments.

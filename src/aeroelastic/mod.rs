@@ -7,7 +7,7 @@ pub mod model;
 pub mod statics;
 pub mod trim;
 
-pub use dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus};
+pub use dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus, Timing};
 pub use model::{AeroelasticModel, AileronLayout, Side};
 pub use statics::{
     FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic,

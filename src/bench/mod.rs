@@ -4,6 +4,7 @@
 //! CLI on any machine; BENCHMARKS.md records their output with the machine and command.
 
 pub mod beam;
+pub mod manoeuvre;
 pub mod uvlm;
 
 use std::fmt::Write as _;
@@ -15,6 +16,8 @@ pub enum BenchTarget {
     Beam,
     /// UVLM Biot–Savart kernel throughput and one step of the paper's lattice.
     Uvlm,
+    /// A 7 s roll manoeuvre at paper resolution, free and prescribed wake (minutes).
+    Manoeuvre,
 }
 
 /// Named benchmark figures, in the order they were measured.
@@ -55,5 +58,8 @@ pub fn run(target: BenchTarget) -> Result<BenchReport, crate::Error> {
     match target {
         BenchTarget::Beam => beam::run(),
         BenchTarget::Uvlm => uvlm::run(),
+        BenchTarget::Manoeuvre => manoeuvre::run(
+            std::env::var("FLEXWING_BENCH_DURATION_S").ok().and_then(|v| v.parse().ok()).unwrap_or(7.0),
+        ),
     }
 }

@@ -123,6 +123,11 @@ pub struct UvlmWorkspace {
     wu: Vec<f64>,
     wv: Vec<f64>,
     ww: Vec<f64>,
+    // induced velocities at the wake vertices, and the state they belong to
+    iu: Vec<f64>,
+    iv: Vec<f64>,
+    iw: Vec<f64>,
+    induced_key: Option<WakeKey>,
     rhs: Vec<f64>,
     gamma_dot: Vec<f64>,
     /// Forces of the last step (N, N m).
@@ -148,12 +153,40 @@ impl UvlmWorkspace {
             wu: vec![0.0; nw],
             wv: vec![0.0; nw],
             ww: vec![0.0; nw],
+            iu: vec![0.0; nw],
+            iv: vec![0.0; nw],
+            iw: vec![0.0; nw],
+            induced_key: None,
             rhs: vec![0.0; n_act],
             gamma_dot: vec![0.0; n_act],
             forces: AeroForces::new(lat),
             n_factorisations: 0,
             max_wake,
         }
+    }
+}
+
+/// Identifies the state the cached wake velocities were induced by: step, time, wake rows
+/// and checksums of the ring grid and circulations (all bits, so any change misses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct WakeKey {
+    step: usize,
+    time: u64,
+    n_wake: usize,
+    grid: u64,
+    gamma: u64,
+}
+
+impl WakeKey {
+    fn of(state: &UvlmState, lo: usize, nwv: usize) -> Self {
+        let mix = |acc: u64, x: f64| acc.rotate_left(5) ^ x.to_bits();
+        let g = &state.grid;
+        let mut grid = 0u64;
+        for k in 0..lo + nwv {
+            grid = mix(mix(mix(grid, g.x[k]), g.y[k]), g.z[k]);
+        }
+        let gamma = state.gamma.iter().fold(0u64, |a, &x| mix(a, x));
+        Self { step: state.step, time: state.time.to_bits(), n_wake: state.n_wake, grid, gamma }
     }
 }
 
@@ -203,9 +236,32 @@ pub fn step(
         }
     }
 
-    // 1. Convect the wake (rows M ..= M + n_wake) with the velocities at t_old.
+    // 1. Convect the wake (rows M ..= M + n_wake) with the velocities at t_old. The induced
+    //    part depends on the state at t_old only: it is cached, so that repeated steps from
+    //    the same state (fluid–structure sub-iterations) compute it once.
     let nwv = (state.n_wake + 1) * nvc;
     let lo = m * nvc;
+    if settings.free_wake {
+        let key = WakeKey::of(state, lo, nwv);
+        if ws.induced_key != Some(key) {
+            let (iu, iv, iw) = (&mut ws.iu[..nwv], &mut ws.iv[..nwv], &mut ws.iw[..nwv]);
+            iu.fill(0.0);
+            iv.fill(0.0);
+            iw.fill(0.0);
+            let g = &state.grid;
+            ws.segs.clear();
+            push_edges(g, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
+            induce_with(
+                settings.kernel,
+                &ws.segs,
+                Targets { x: &g.x[lo..lo + nwv], y: &g.y[lo..lo + nwv], z: &g.z[lo..lo + nwv] },
+                VelocitiesMut { u: iu, v: iv, w: iw },
+                delta,
+                settings.parallel,
+            );
+            ws.induced_key = Some(key);
+        }
+    }
     {
         let (wu, wv, ww) = (&mut ws.wu[..nwv], &mut ws.wv[..nwv], &mut ws.ww[..nwv]);
         let g = &state.grid;
@@ -215,18 +271,11 @@ pub fn step(
             wu[k] = a.x;
             wv[k] = a.y;
             ww[k] = a.z;
-        }
-        if settings.free_wake {
-            ws.segs.clear();
-            push_edges(g, 0, m + state.n_wake, &state.gamma, true, &mut ws.segs);
-            induce_with(
-                settings.kernel,
-                &ws.segs,
-                Targets { x: &g.x[lo..lo + nwv], y: &g.y[lo..lo + nwv], z: &g.z[lo..lo + nwv] },
-                VelocitiesMut { u: wu, v: wv, w: ww },
-                delta,
-                settings.parallel,
-            );
+            if settings.free_wake {
+                wu[k] += ws.iu[k];
+                wv[k] += ws.iv[k];
+                ww[k] += ws.iw[k];
+            }
         }
     }
     convect(&mut state.grid, m, state.n_wake, &ws.wu, &ws.wv, &ws.ww, dt);
