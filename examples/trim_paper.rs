@@ -17,7 +17,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let start = std::time::Instant::now();
         let wing = WingDefinition::hale(sigma, 1.0, Support::Hinge, 32);
         let model = AeroelasticModel::new(&wing, true, false, 4, None)?;
-        let t = trim(&model, 25.0, rho, 488.0, &uvlm, &StaticCouplingSettings::default(), &TrimSettings::default())?;
+        let t = trim(
+            &model,
+            25.0,
+            rho,
+            488.0,
+            &uvlm,
+            &StaticCouplingSettings::default(),
+            &TrimSettings::default(),
+        )?;
         let eq = &t.equilibrium;
         let d_a = (eq.state.position(wing.tip_node()) - Vector3::new(16.0, 0.0, 0.0)) / 16.0;
         let d_g = eq.state.body.c_ga() * d_a;

@@ -12,21 +12,7 @@ use flexwing::wing::{Support, WingDefinition};
 /// slope per rad (Tuck asymptotic): AR 8 → 4.5861", within 3 %.
 #[test]
 fn stiff_wing_reproduces_the_flat_plate_lift_slope() {
-    let wing = WingDefinition {
-        semi_span_m: 4.0,
-        chord_m: 1.0,
-        elastic_axis: 0.25,
-        mass_axis: 0.25,
-        mass_per_length_kg_m: 1.0,
-        inertia_per_length_kg_m: 0.1,
-        ea_n: 1e12,
-        ga_n: 1e12,
-        gj_nm2: 1e12,
-        ei_flap_nm2: 1e12,
-        ei_chord_nm2: 1e12,
-        support: Support::Hinge,
-        elements: 16,
-    };
+    let wing = stiff_ar8(Support::Hinge, 16);
     let model = AeroelasticModel::new(&wing, false, false, 8, None).unwrap();
     let (u, rho, alpha) = (10.0_f64, 1.225, 1.0_f64.to_radians());
     let flight = FlightCondition { speed_mps: u, density_kg_m3: rho, pitch_rad: alpha };
@@ -46,6 +32,41 @@ fn stiff_wing_reproduces_the_flat_plate_lift_slope() {
         sol.iterations
     );
     assert!(err < 0.03);
+
+    // The same wing as a cantilever semi-wing against a wall (mirror image in the lattice)
+    // carries half the lift of the full span, to round-off.
+    let semi = stiff_ar8(Support::Cantilever, 8);
+    let model = AeroelasticModel::new(&semi, false, false, 8, None).unwrap();
+    let half = solve_static_aeroelastic(
+        &model,
+        &flight,
+        &UvlmSettings::default(),
+        &StaticCouplingSettings::default(),
+        None,
+    )
+    .unwrap();
+    let rel = (2.0 * half.lift_n - sol.lift_n).abs() / sol.lift_n;
+    println!("cantilever semi-wing with mirror: 2 × lift / full-span lift − 1 = {rel:.1e}");
+    assert!(rel < 1e-9);
+}
+
+/// A very stiff, weightless rectangular wing of aspect ratio 8 (span 8 m, chord 1 m).
+fn stiff_ar8(support: Support, elements: usize) -> WingDefinition {
+    WingDefinition {
+        semi_span_m: 4.0,
+        chord_m: 1.0,
+        elastic_axis: 0.25,
+        mass_axis: 0.25,
+        mass_per_length_kg_m: 1.0,
+        inertia_per_length_kg_m: 0.1,
+        ea_n: 1e12,
+        ga_n: 1e12,
+        gj_nm2: 1e12,
+        ei_flap_nm2: 1e12,
+        ei_chord_nm2: 1e12,
+        support,
+        elements,
+    }
 }
 
 /// Paper Fig. 2 (coarse): the σ = 1 HALE wing trimmed for 488 N at 25 m/s and 20 km

@@ -22,7 +22,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::AeroelasticError;
-use super::model::{AeroelasticModel, nodal_loads, section_velocities};
+use super::model::AeroelasticModel;
 use super::statics::FlightCondition;
 use crate::beam::element::BodyKinematics;
 use crate::beam::energy::energies;
@@ -188,7 +188,7 @@ impl<'m> AeroelasticSimulation<'m> {
         let steady = solve_steady(lat, &inputs, &UvlmSettings { free_wake: false, ..uvlm_settings })?;
         let uvlm = UvlmState::from_steady(lat, &steady, &inputs, wake_rows)?;
         let workspace = UvlmWorkspace::new(lat, wake_rows);
-        let loads = nodal_loads(&steady.forces);
+        let loads = model.nodal_loads(&steady.forces);
         let mut newmark = Newmark::new(&model.beam, settings.newmark.clone())?;
         let at_rest = StepInputs { loads: &loads, prescribed_body: BodyKinematics::at_rest() };
         newmark.initialise(&model.beam, &mut beam, &at_rest)?;
@@ -286,7 +286,7 @@ impl<'m> AeroelasticSimulation<'m> {
                 &mut self.workspace,
             )?;
             self.timing.uvlm_s += clock.elapsed().as_secs_f64();
-            let new_loads = nodal_loads(&self.workspace.forces);
+            let new_loads = self.model.nodal_loads(&self.workspace.forces);
             let change = load_change(&loads, &new_loads);
             last_change = change;
             self.beam = beam;
@@ -356,12 +356,13 @@ impl<'m> AeroelasticSimulation<'m> {
         let left = 0;
         let right = model.wing.tip_node();
         let e = energies(&model.beam, &self.beam);
+        let resultant = model.resultant(&self.forces, &self.beam);
         StepRecord {
             t_s: self.time(),
             roll_rad: roll,
             roll_rate_rad_s: w_a.dot(&roll_axis()),
-            force_g: c_ga * self.forces.total_force,
-            moment_g: c_ga * self.forces.total_moment,
+            force_g: c_ga * resultant.0,
+            moment_g: c_ga * resultant.1,
             aileron_rad: self.aileron,
             tip_left_g: self.beam.position_global(left),
             tip_right_g: self.beam.position_global(right),
@@ -434,7 +435,7 @@ impl LatticeMotion {
         let nv = (lat.m + 1) * lat.n_stations;
         let mut surface = vec![Vector3::zeros(); nv];
         lat.surface_from_sections(&sections, &mut surface);
-        let (vel, omega_sections) = section_velocities(&model.beam, beam);
+        let (vel, omega_sections) = model.section_velocities(beam);
         let mut velocity = vec![Vector3::zeros(); nv];
         lat.surface_velocities_from_sections(&sections, &vel, &omega_sections, &mut velocity);
         let c_ag = beam.body.c_ga().transpose();

@@ -5,6 +5,12 @@
 //! transfer is exact both ways: a section is the rigid cross-section at a node (position
 //! `R_i`, axes `C^{AB}(ψ_i)`), and the UVLM reduces its panel forces to a force and a moment
 //! about each node (conservative: same resultant and moment about any point).
+//!
+//! A cantilever semi-wing is clamped to a wall, a plane of symmetry of the flow: its lattice
+//! also carries the mirror image of the semi-wing in the plane x = 0 (reflected positions and
+//! axes), whose loads are discarded; the root station's load is shared by the two halves, so
+//! the beam's root node receives half of it. Motions, and aileron deflections, are mirrored
+//! symmetrically.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -70,6 +76,8 @@ pub struct AeroelasticModel {
     /// Spanwise extent of the ailerons actually modelled, as fractions of the semi-span
     /// (the requested ends rounded to the nearest beam node).
     pub aileron_span: Option<(f64, f64)>,
+    /// For each lattice station: the beam node it follows and whether it is its mirror image.
+    pub stations: Vec<(usize, bool)>,
 }
 
 impl AeroelasticModel {
@@ -83,7 +91,15 @@ impl AeroelasticModel {
     ) -> Result<Self, AeroelasticError> {
         let beam = wing.beam_model_with(gravity, sideslip)?;
         let reference = BeamState::reference(&beam);
-        let sections = sections(wing, &beam, &reference);
+        let stations: Vec<(usize, bool)> = match wing.support {
+            Support::Hinge => (0..beam.node_count()).map(|i| (i, false)).collect(),
+            Support::Cantilever => (1..beam.node_count())
+                .rev()
+                .map(|i| (i, true))
+                .chain((0..beam.node_count()).map(|i| (i, false)))
+                .collect(),
+        };
+        let sections = sections(wing, &stations, &reference);
         let n = wing.elements;
         let mut specs = Vec::new();
         let mut sides = Vec::new();
@@ -122,50 +138,92 @@ impl AeroelasticModel {
             sides.push(Side::Right);
         }
         let lattice = Lattice::new(chordwise_panels, &sections, &specs)?;
-        Ok(Self { wing: wing.clone(), beam, lattice, ailerons: sides, aileron_span: span })
+        Ok(Self { wing: wing.clone(), beam, lattice, ailerons: sides, aileron_span: span, stations })
+    }
+
+    /// Whether the lattice carries a mirror image (cantilever against a wall).
+    pub fn mirrored(&self) -> bool {
+        self.stations.iter().any(|s| s.1)
     }
 
     /// The lattice sections of a beam state, in A.
     pub fn sections(&self, state: &BeamState) -> Vec<Section> {
-        sections(&self.wing, &self.beam, state)
+        sections(&self.wing, &self.stations, state)
     }
 
-    /// Control-surface deflections in lattice order for the antisymmetric pair
-    /// (β_L, β_R) (rad, + = trailing edge down).
+    /// Section velocities relative to A, per station: reference-point velocity `Ṙ_i` (m/s) and
+    /// angular velocity `C T(ψ) ψ̇` (rad/s, A components), reflected for mirror stations
+    /// (the angular velocity, an axial vector, as `−M ω`).
+    pub fn section_velocities(&self, state: &BeamState) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
+        self.stations
+            .iter()
+            .map(|&(i, mirror)| {
+                let psi = state.crv(i);
+                let (v, w) = (state.velocity(i), crv_to_rotation(&psi) * (tangent(&psi) * state.crv_rate(i)));
+                if mirror { (reflect(&v), -reflect(&w)) } else { (v, w) }
+            })
+            .unzip()
+    }
+
+    /// Control-surface deflections in lattice order for the pair (β_L, β_R) (rad, + =
+    /// trailing edge down); a mirrored (cantilever) wing deflects its image with β_R.
     pub fn deflections(&self, left: f64, right: f64) -> Vec<f64> {
-        self.ailerons.iter().map(|s| if *s == Side::Left { left } else { right }).collect()
+        let mirrored = self.mirrored();
+        self.ailerons.iter().map(|s| if *s == Side::Left && !mirrored { left } else { right }).collect()
+    }
+
+    /// Beam nodal loads (dead, in A) from the UVLM station loads (in A): one per beam node;
+    /// mirror stations are dropped and the shared root station is halved.
+    pub fn nodal_loads(&self, forces: &AeroForces) -> Vec<NodalLoad> {
+        let mirrored = self.mirrored();
+        self.stations
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, mirror))| !mirror)
+            .map(|(j, &(node, _))| {
+                let share = if mirrored && node == self.wing.root_node() { 0.5 } else { 1.0 };
+                NodalLoad {
+                    node,
+                    force: forces.station_force[j] * share,
+                    moment: forces.station_moment[j] * share,
+                    frame: LoadFrame::Body,
+                }
+            })
+            .collect()
+    }
+
+    /// Resultant aerodynamic force (N) and moment about A's origin (N m) on the beam, in A
+    /// (the semi-wing's share for a mirrored wing).
+    pub fn resultant(&self, forces: &AeroForces, state: &BeamState) -> (Vector3<f64>, Vector3<f64>) {
+        if !self.mirrored() {
+            return (forces.total_force, forces.total_moment);
+        }
+        self.nodal_loads(forces).iter().fold((Vector3::zeros(), Vector3::zeros()), |(f, m), l| {
+            (f + l.force, m + state.position(l.node).cross(&l.force) + l.moment)
+        })
     }
 }
 
-fn sections(wing: &WingDefinition, beam: &BeamModel, state: &BeamState) -> Vec<Section> {
-    (0..beam.node_count())
-        .map(|i| Section {
-            position: state.position(i),
-            axes: crv_to_rotation(&state.crv(i)),
-            chord: wing.chord_m,
-            elastic_axis: wing.elastic_axis,
-        })
-        .collect()
+/// Reflection in the plane x = 0.
+fn reflect(v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(-v.x, v.y, v.z)
 }
 
-/// Section velocities relative to A: reference-point velocity `Ṙ_i` (m/s) and angular
-/// velocity `C T(ψ) ψ̇` (rad/s, A components).
-pub fn section_velocities(beam: &BeamModel, state: &BeamState) -> (Vec<Vector3<f64>>, Vec<Vector3<f64>>) {
-    (0..beam.node_count())
-        .map(|i| {
-            let psi = state.crv(i);
-            (state.velocity(i), crv_to_rotation(&psi) * (tangent(&psi) * state.crv_rate(i)))
-        })
-        .unzip()
-}
-
-/// Beam nodal loads (dead, in A) from the UVLM station loads (in A).
-pub fn nodal_loads(forces: &AeroForces) -> Vec<NodalLoad> {
-    forces
-        .station_force
+fn sections(wing: &WingDefinition, stations: &[(usize, bool)], state: &BeamState) -> Vec<Section> {
+    stations
         .iter()
-        .zip(&forces.station_moment)
-        .enumerate()
-        .map(|(node, (f, m))| NodalLoad { node, force: *f, moment: *m, frame: LoadFrame::Body })
+        .map(|&(i, mirror)| {
+            let axes = crv_to_rotation(&state.crv(i));
+            let (position, axes) = if mirror {
+                // Image axes: span reversed so that stations still run from left to right.
+                let span = -reflect(&axes.column(0).into_owned());
+                let chord = reflect(&axes.column(1).into_owned());
+                let normal = reflect(&axes.column(2).into_owned());
+                (reflect(&state.position(i)), nalgebra::Matrix3::from_columns(&[span, chord, normal]))
+            } else {
+                (state.position(i), axes)
+            };
+            Section { position, axes, chord: wing.chord_m, elastic_axis: wing.elastic_axis }
+        })
         .collect()
 }

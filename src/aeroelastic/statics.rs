@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::AeroelasticError;
-use super::model::{AeroelasticModel, nodal_loads};
+use super::model::AeroelasticModel;
 use crate::beam::{BeamState, NewtonSettings, NodalLoad, SolveStatus, solve_static};
 use crate::math::rotation::Quaternion;
 use crate::uvlm::{AeroForces, Inputs, UvlmSettings, solve_steady};
@@ -93,7 +93,7 @@ pub struct StaticAeroelasticSolution {
 }
 
 impl StaticAeroelasticSolution {
-    /// Aerodynamic force in G (N).
+    /// Aerodynamic force on the lattice in G (N) (both halves of a mirrored wing).
     pub fn force_global(&self) -> Vector3<f64> {
         self.state.body.c_ga() * self.forces.total_force
     }
@@ -159,7 +159,7 @@ pub fn solve_static_aeroelastic(
     for it in 1..=settings.max_iterations {
         out.iterations = it;
         let forces = steady_forces(model, &state, flight, uvlm)?;
-        let new_loads = nodal_loads(&forces);
+        let new_loads = model.nodal_loads(&forces);
         loads = if loads.is_empty() {
             new_loads
         } else {
@@ -174,7 +174,7 @@ pub fn solve_static_aeroelastic(
                 })
                 .collect()
         };
-        let lift = (c_ga * forces.total_force).z;
+        let lift = (c_ga * model.resultant(&forces, &state).0).z;
         out.forces = forces;
         let structural = solve_static(&model.beam, &loads, &settings.newton, Some(&state))?;
         if structural.status != SolveStatus::Converged {
@@ -212,7 +212,7 @@ pub fn solve_static_aeroelastic(
     }
     // Forces consistent with the final shape.
     out.forces = steady_forces(model, &state, flight, uvlm)?;
-    let f_g = c_ga * out.forces.total_force;
+    let f_g = c_ga * model.resultant(&out.forces, &state).0;
     out.lift_n = f_g.z;
     out.drag_n = -f_g.y;
     out.state = state;
