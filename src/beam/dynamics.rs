@@ -165,6 +165,7 @@ impl Newmark {
         // Initial guess: the Newmark predictor (q̈_{n+1} = 0), which is more robust than
         // q̈_{n+1} = q̈_n when undamped high-frequency modes alternate sign every step.
         state.q.copy_from_slice(&q_pred);
+        let predictor = Predictor { beta, gamma, dt, q: q_pred, qd: qd_pred, chi: chi_pred, omega_n, v_n };
         for k in 0..state.body.chi.len() {
             state.body.chi[k] = previous.body.chi[k] + dt * previous.body.chi_dot[k];
         }
@@ -177,18 +178,7 @@ impl Newmark {
             message: None,
         };
         for it in 1..=self.settings.max_iterations {
-            // Rates from the Newmark relations, attitude from the quaternion kinematics.
-            for i in 0..state.q.len() {
-                state.qdd[i] = (state.q[i] - q_pred[i]) / (beta * dt * dt);
-                state.qd[i] = qd_pred[i] + gamma * dt * state.qdd[i];
-            }
-            for k in 0..state.body.chi.len() {
-                state.body.chi_dot[k] = (state.body.chi[k] - chi_pred[k]) / (gamma * dt);
-            }
-            let (omega, v) = body_rates(model, state, &inputs.prescribed_body);
-            state.body.attitude = previous.body.attitude.advanced(&((omega_n + omega) * 0.5), dt);
-            let c_ga_n = previous.body.c_ga();
-            state.body.origin = previous.body.origin + (c_ga_n * v_n + state.body.c_ga() * v) * (0.5 * dt);
+            predictor.complete(model, state, &previous, inputs);
 
             report.iterations = it;
             let solved = self
@@ -229,18 +219,45 @@ impl Newmark {
             }
         }
         // Final rates and attitude consistent with the last iterate.
+        predictor.complete(model, state, &previous, inputs);
+        Ok(report)
+    }
+}
+
+/// The Newmark predictors of a step, and the completion of a state from its positions.
+struct Predictor {
+    beta: f64,
+    gamma: f64,
+    dt: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    chi: Vec<f64>,
+    omega_n: Vector3<f64>,
+    v_n: Vector3<f64>,
+}
+
+impl Predictor {
+    /// Rates from the Newmark relations; attitude and origin from the quaternion kinematics
+    /// and the trapezoidal rule with the mean body velocities.
+    fn complete(
+        &self,
+        model: &BeamModel,
+        state: &mut BeamState,
+        previous: &BeamState,
+        inputs: &StepInputs<'_>,
+    ) {
+        let (beta, gamma, dt) = (self.beta, self.gamma, self.dt);
         for i in 0..state.q.len() {
-            state.qdd[i] = (state.q[i] - q_pred[i]) / (beta * dt * dt);
-            state.qd[i] = qd_pred[i] + gamma * dt * state.qdd[i];
+            state.qdd[i] = (state.q[i] - self.q[i]) / (beta * dt * dt);
+            state.qd[i] = self.qd[i] + gamma * dt * state.qdd[i];
         }
         for k in 0..state.body.chi.len() {
-            state.body.chi_dot[k] = (state.body.chi[k] - chi_pred[k]) / (gamma * dt);
+            state.body.chi_dot[k] = (state.body.chi[k] - self.chi[k]) / (gamma * dt);
         }
         let (omega, v) = body_rates(model, state, &inputs.prescribed_body);
-        state.body.attitude = previous.body.attitude.advanced(&((omega_n + omega) * 0.5), dt);
+        state.body.attitude = previous.body.attitude.advanced(&((self.omega_n + omega) * 0.5), dt);
         state.body.origin =
-            previous.body.origin + (previous.body.c_ga() * v_n + state.body.c_ga() * v) * (0.5 * dt);
-        Ok(report)
+            previous.body.origin + (previous.body.c_ga() * self.v_n + state.body.c_ga() * v) * (0.5 * dt);
     }
 }
 
