@@ -1,0 +1,95 @@
+//! A coarse version of the paper's Table 2: roll manoeuvres of the hinged HALE wing for a few
+//! stiffnesses, with and without side-slip, on a coarse mesh (16 elements, 2 chordwise
+//! panels, 10-chord prescribed wake). Prints the peak side force over the initial lift, its
+//! time, the settled roll and the decay rate of F_X after the ailerons return to zero.
+//!
+//! `cargo run --release --example roll_coarse -- [amplitude_deg] [sigma...]`, with the
+//! environment variables PANELS, ELEMENTS, WAKE_CHORDS, AILERON_START (fraction of the
+//! semi-span) and RAMP_S (aileron ramp time) to change the mesh and the input.
+
+use flexwing::aeroelastic::{
+    AeroelasticModel, AeroelasticSimulation, AileronLayout, DynamicCouplingSettings, FlightCondition,
+    StaticCouplingSettings, StepStatus, TrimSettings, trim,
+};
+use flexwing::manoeuvre::PiecewiseLinear;
+use flexwing::uvlm::{UvlmSettings, wake_rows};
+use flexwing::wing::{Support, WingDefinition};
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<f64> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
+    let amplitude = args.first().copied().unwrap_or(8.0);
+    let sigmas = if args.len() > 1 { args[1..].to_vec() } else { vec![1.5, 3.0, 10.0] };
+    let rho = flexwing::atmosphere::standard_atmosphere(20_000.0)?.density_kg_m3;
+    let env = |k: &str, d: f64| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
+    let (speed, duration) = (25.0, 7.0);
+    let (panels, elements) = (env("PANELS", 2.0) as usize, env("ELEMENTS", 16.0) as usize);
+    let aileron = AileronLayout { span_start: env("AILERON_START", 0.75), ..AileronLayout::default() };
+    let ramp = env("RAMP_S", 1.0);
+    let dt = 1.0 / (panels as f64 * speed);
+    let rows = wake_rows(env("WAKE_CHORDS", 10.0), 1.0, speed, dt);
+    let uvlm =
+        UvlmSettings { steady_wake_length_m: Some(rows as f64 * speed * dt), ..UvlmSettings::default() };
+    let input =
+        PiecewiseLinear::from_degrees(&[[0.0, 0.0], [ramp, amplitude], [4.0 - ramp, amplitude], [4.0, 0.0]])?;
+    println!("amplitude {amplitude}°");
+    println!(
+        "sigma sideslip  peak_FX/L0  t_peak_s  settled_roll_deg  max_roll_deg  decay_N_per_s(4.5-7 s)  wall_s"
+    );
+    for &sigma in &sigmas {
+        for sideslip in [false, true] {
+            let start = std::time::Instant::now();
+            let wing = WingDefinition::hale(sigma, 1.0, Support::Hinge, elements);
+            let model = AeroelasticModel::new(&wing, true, sideslip, panels, Some(&aileron))?;
+            let t = trim(
+                &model,
+                speed,
+                rho,
+                488.0,
+                &uvlm,
+                &StaticCouplingSettings::default(),
+                &TrimSettings::default(),
+            )?;
+            let flight = FlightCondition { speed_mps: speed, density_kg_m3: rho, pitch_rad: t.pitch_rad };
+            let mut sim = AeroelasticSimulation::new(
+                &model,
+                &t.equilibrium.state,
+                flight,
+                uvlm,
+                DynamicCouplingSettings::default(),
+                dt,
+                rows,
+            )?;
+            let lift0 = sim.record().force_g.z;
+            let mut recs = vec![sim.record()];
+            for _ in 0..(duration / dt).round() as usize {
+                match sim.step(&input)? {
+                    StepStatus::Converged => recs.push(sim.record()),
+                    StepStatus::Diverged(why) => {
+                        println!("  diverged: {why}");
+                        break;
+                    }
+                }
+            }
+            let peak = recs.iter().max_by(|a, b| a.force_g.x.abs().total_cmp(&b.force_g.x.abs())).unwrap();
+            let window: Vec<_> = recs.iter().filter(|r| r.t_s >= 4.5).collect();
+            let n = window.len() as f64;
+            let (mt, mf) = (
+                window.iter().map(|r| r.t_s).sum::<f64>() / n,
+                window.iter().map(|r| r.force_g.x.abs()).sum::<f64>() / n,
+            );
+            let slope = window.iter().map(|r| (r.t_s - mt) * (r.force_g.x.abs() - mf)).sum::<f64>()
+                / window.iter().map(|r| (r.t_s - mt).powi(2)).sum::<f64>();
+            let max_roll = recs.iter().map(|r| r.roll_rad.to_degrees()).fold(f64::MIN, f64::max);
+            println!(
+                "{sigma:5.1} {sideslip:8}  {:10.4}  {:8.2}  {:16.2}  {:12.2}  {:22.3}  {:6.1}",
+                peak.force_g.x.abs() / lift0,
+                peak.t_s,
+                recs.last().unwrap().roll_rad.to_degrees(),
+                max_roll,
+                slope,
+                start.elapsed().as_secs_f64()
+            );
+        }
+    }
+    Ok(())
+}
