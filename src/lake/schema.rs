@@ -316,7 +316,7 @@ mod tests {
             modal: Some(ModalSpec::default()),
             flutter: Some(FlutterSpec::default()),
             optimal: Some(OptimalSpec::default()),
-            newton: Some(NewtonSpec::default()),
+            newton: Some(crate::beam::NewtonSettings::default()),
         };
         let mut all = Vec::new();
         leaves(&serde_json::to_value(&cfg).unwrap(), String::new(), &mut all);

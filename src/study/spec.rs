@@ -44,9 +44,10 @@ pub struct StudySpec {
     /// Optimal control problem (optimal_control).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimal: Option<OptimalSpec>,
-    /// Structural Newton iteration (every kind that solves a nonlinear static problem).
+    /// Structural Newton iteration (every kind that solves a nonlinear static problem):
+    /// `crate::beam::NewtonSettings` itself.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub newton: Option<NewtonSpec>,
+    pub newton: Option<crate::beam::NewtonSettings>,
     /// Parameter grid. Default: no sweep (a single task).
     #[serde(default, skip_serializing_if = "SweepSpec::is_empty")]
     pub sweep: SweepSpec,
@@ -277,10 +278,12 @@ pub struct SimulationSpec {
     /// Steps between beam snapshots written to `beam_snapshots` (0 = none). Default: 10.
     #[serde(default = "default_snapshot_every")]
     pub snapshot_every_steps: usize,
-    /// Maximum fluid-structure iterations per step (≥ 1). Default: 50.
+    /// Maximum fluid-structure sub-iterations per step (≥ 1; 1 = loose coupling). Default: 20
+    /// (`aeroelastic::DynamicCouplingSettings`).
     #[serde(default = "default_fsi_iterations")]
     pub fsi_max_iterations: usize,
-    /// Fluid-structure convergence tolerance on the relative displacement change (> 0). Default: 1e-6.
+    /// Fluid-structure convergence tolerance on the relative change of the aerodynamic loads
+    /// between sub-iterations, in (0, 1). Default: 1e-4 (`aeroelastic::DynamicCouplingSettings`).
     #[serde(default = "default_fsi_tolerance")]
     pub fsi_tolerance: f64,
 }
@@ -325,15 +328,16 @@ pub struct LoadsSpec {
     pub gravity: bool,
 }
 
-/// Reference state of the modal analysis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum ModalAbout {
-    /// About the undeformed beam.
-    #[default]
-    Undeformed,
-    /// About the static equilibrium under gravity (`modal.gravity`).
-    Static,
+impl LoadsSpec {
+    /// The solver's tip loads (`gravity` selects the beam model). Dead loads are fixed in A,
+    /// which is G for the structural analyses (A is held at rest).
+    pub fn static_loads(&self) -> crate::beam::StaticLoads {
+        crate::beam::StaticLoads {
+            tip_force_n: self.tip_force_n,
+            tip_moment_nm: self.tip_moment_nm,
+            follower: self.follower,
+        }
+    }
 }
 
 /// Eigenvalue analysis settings.
@@ -343,17 +347,25 @@ pub struct ModalSpec {
     /// Number of lowest modes kept (≥ 1). Default: 10.
     #[serde(default = "default_modes")]
     pub modes: usize,
-    /// `undeformed` or `static`. Default: `undeformed`.
-    #[serde(default)]
-    pub about: ModalAbout,
+    /// `undeformed` or `static` (the static equilibrium under gravity, with `gravity: true`).
+    /// Default: `undeformed`.
+    #[serde(default = "undeformed")]
+    pub about: crate::beam::ModalReference,
     /// Include gravity in the static reference state (with `about: static`). Default: false.
     #[serde(default)]
     pub gravity: bool,
 }
 
+impl ModalSpec {
+    /// The solver's settings (`modes`, `about`); `gravity` selects the beam model.
+    pub fn settings(&self) -> crate::beam::ModalSettings {
+        crate::beam::ModalSettings { modes: self.modes, about: self.about }
+    }
+}
+
 impl Default for ModalSpec {
     fn default() -> Self {
-        Self { modes: default_modes(), about: ModalAbout::Undeformed, gravity: false }
+        Self { modes: default_modes(), about: crate::beam::ModalReference::Undeformed, gravity: false }
     }
 }
 
@@ -449,27 +461,6 @@ impl Default for OptimalSpec {
     }
 }
 
-/// Structural Newton iteration (mirrors `beam::NewtonSettings`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct NewtonSpec {
-    /// Maximum Newton iterations per load step (≥ 1). Default: 50.
-    #[serde(default = "default_newton_iterations")]
-    pub max_iterations: usize,
-    /// Convergence tolerance on the relative residual norm (> 0). Default: 1e-9.
-    #[serde(default = "default_newton_tolerance")]
-    pub tolerance: f64,
-    /// Load increments (≥ 1). Default: 1.
-    #[serde(default = "default_load_steps")]
-    pub load_steps: usize,
-}
-
-impl Default for NewtonSpec {
-    fn default() -> Self {
-        Self { max_iterations: 50, tolerance: 1e-9, load_steps: 1 }
-    }
-}
-
 /// Parameter grid over dotted paths of the study file (e.g. `wing.stiffness_factor`).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -523,10 +514,13 @@ fn default_snapshot_every() -> usize {
     10
 }
 fn default_fsi_iterations() -> usize {
-    50
+    crate::aeroelastic::DynamicCouplingSettings::default().max_iterations
 }
 fn default_fsi_tolerance() -> f64 {
-    1e-6
+    crate::aeroelastic::DynamicCouplingSettings::default().tolerance
+}
+fn undeformed() -> crate::beam::ModalReference {
+    crate::beam::ModalReference::Undeformed
 }
 fn default_modes() -> usize {
     10
@@ -569,13 +563,4 @@ fn default_rel_tol() -> f64 {
 }
 fn default_opt_iterations() -> usize {
     100
-}
-fn default_newton_iterations() -> usize {
-    50
-}
-fn default_newton_tolerance() -> f64 {
-    1e-9
-}
-fn default_load_steps() -> usize {
-    1
 }

@@ -51,7 +51,7 @@ pub struct TaskConfig {
     pub optimal: Option<OptimalSpec>,
     /// Newton iteration.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub newton: Option<NewtonSpec>,
+    pub newton: Option<crate::beam::NewtonSettings>,
 }
 
 impl TaskConfig {

@@ -41,6 +41,20 @@ impl Issues {
         }
     }
 
+    /// The result of a numerics settings struct's own `validate()`: its messages start with
+    /// the field name, which becomes the path.
+    fn settings(&mut self, at: &FieldPath, result: Result<(), String>) {
+        if let Err(msg) = result {
+            let field = msg.split_whitespace().next().unwrap_or("");
+            let is_field = !field.is_empty() && field.chars().all(|c| c.is_ascii_lowercase() || c == '_');
+            if is_field {
+                self.push(at.key(field), msg);
+            } else {
+                self.push(at.clone(), msg);
+            }
+        }
+    }
+
     fn at_least(&mut self, at: &FieldPath, field: &str, v: usize, min: usize) {
         if v < min {
             self.push(at.key(field), format!("expected an integer ≥ {min}, found {v}"));
@@ -144,7 +158,12 @@ pub fn validate(spec: &StudySpec) -> Issues {
             }
         }
         is.at_least(&at, "fsi_max_iterations", s.fsi_max_iterations, 1);
-        is.positive(&at, "fsi_tolerance", s.fsi_tolerance);
+        if !(s.fsi_tolerance > 0.0 && s.fsi_tolerance < 1.0) {
+            is.push(
+                at.key("fsi_tolerance"),
+                format!("expected a number in (0, 1), found {}", s.fsi_tolerance),
+            );
+        }
     }
     if let Some(c) = &spec.control {
         control(&mut is, &root.key("control"), c, spec.kind);
@@ -155,7 +174,7 @@ pub fn validate(spec: &StudySpec) -> Issues {
         is.finite(&at, "tip_moment_nm", &l.tip_moment_nm);
     }
     if let Some(m) = &spec.modal {
-        is.at_least(&root.key("modal"), "modes", m.modes, 1);
+        is.settings(&root.key("modal"), m.settings().validate());
     }
     if let Some(f) = &spec.flutter {
         let at = root.key("flutter");
@@ -176,10 +195,7 @@ pub fn validate(spec: &StudySpec) -> Issues {
         optimal(&mut is, &root.key("optimal"), o);
     }
     if let Some(n) = &spec.newton {
-        let at = root.key("newton");
-        is.at_least(&at, "max_iterations", n.max_iterations, 1);
-        is.positive(&at, "tolerance", n.tolerance);
-        is.at_least(&at, "load_steps", n.load_steps, 1);
+        is.settings(&root.key("newton"), n.validate());
     }
     is
 }

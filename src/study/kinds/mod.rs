@@ -3,6 +3,7 @@
 //! Adapters are the only place where the study layer calls the numerics. A solver error,
 //! non-convergence or divergence becomes a [`TaskOutcome`], never a panic or an early exit.
 
+pub mod common;
 pub mod modal;
 pub mod structural_static;
 

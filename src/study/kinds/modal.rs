@@ -1,40 +1,58 @@
-//! `modal`: natural frequencies of the beam.
-//!
-//! Placeholder until `crate::wing::WingDefinition` and `crate::beam::solve_modal` are merged:
-//! the task is recorded as failed with [`BEAM_NOT_AVAILABLE`]. The adapter to enable at merge
-//! is kept below, written against the planned API.
+//! `modal`: natural frequencies of the beam, about the undeformed state or the static
+//! equilibrium under its weight. Writes one `modes` row per mode, metrics `freq_<i>_hz`, and
+//! (about a static state) the equilibrium in `beam_snapshots`.
 
-use crate::study::sink::{Progress, TaskOutcome, TaskSink};
+use super::common::{beam_snapshot, outcome, wing_definition};
+use crate::beam::{BeamState, ModalReference, SolveStatus, solve_modal, solve_static};
+use crate::study::sink::{ModeRow, Progress, TaskOutcome, TaskSink};
 use crate::study::task::TaskConfig;
 
-/// Reason recorded while the beam solver is not merged.
-pub const BEAM_NOT_AVAILABLE: &str = "beam solver not yet available";
-
 /// Run a modal task.
-pub fn run(_config: &TaskConfig, _sink: &mut dyn TaskSink, _progress: &dyn Progress) -> TaskOutcome {
-    TaskOutcome::Failed(BEAM_NOT_AVAILABLE.to_owned())
+pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress) -> TaskOutcome {
+    let modal = config.modal.clone().unwrap_or_default();
+    let settings = modal.settings();
+    if let Err(e) = settings.validate() {
+        return TaskOutcome::Failed(format!("modal: {e}"));
+    }
+    let newton = config.newton.clone().unwrap_or_default();
+    let wing = wing_definition(&config.wing);
+    let gravity = modal.gravity && settings.about == ModalReference::Static;
+    let model = match wing.beam_model(gravity) {
+        Ok(m) => m,
+        Err(e) => return TaskOutcome::Failed(format!("beam model: {e}")),
+    };
+    progress.set_total(2);
+    let state = match settings.about {
+        ModalReference::Undeformed => BeamState::reference(&model),
+        ModalReference::Static => {
+            let sol = match solve_static(&model, &[], &newton, None) {
+                Ok(s) => s,
+                Err(e) => return TaskOutcome::Failed(format!("static reference state: {e}")),
+            };
+            sink.metric("newton_iterations", sol.iterations as f64, "1");
+            if sol.status != SolveStatus::Converged {
+                return outcome(sol.status, "static reference state", sol.message);
+            }
+            beam_snapshot(sink, 0, 0.0, &model, &sol.state);
+            sol.state
+        }
+    };
+    progress.advance(1);
+    let sol = match solve_modal(&model, &state, settings.modes) {
+        Ok(s) => s,
+        Err(e) => return TaskOutcome::Failed(format!("modal solve: {e}")),
+    };
+    progress.advance(1);
+    for (i, m) in sol.modes.iter().enumerate() {
+        sink.mode(ModeRow::from_frequency(None, i, m.frequency_hz, 0.0));
+        sink.metric(&format!("freq_{i}_hz"), m.frequency_hz, "Hz");
+    }
+    if sol.modes.len() < settings.modes {
+        return TaskOutcome::Failed(format!(
+            "modal solve: {} modes requested, the model has {}",
+            settings.modes,
+            sol.modes.len()
+        ));
+    }
+    TaskOutcome::Ok
 }
-
-// The adapter against the planned beam API (enable at merge):
-//
-// pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress) -> TaskOutcome {
-//     let modal = config.modal.clone().unwrap_or_default();
-//     let wing = super::structural_static::wing_definition(&config.wing);
-//     let gravity = modal.gravity && modal.about == crate::study::spec::ModalAbout::Static;
-//     let model = match wing.beam_model(gravity) {
-//         Ok(m) => m,
-//         Err(e) => return TaskOutcome::Failed(format!("beam model: {e}")),
-//     };
-//     let settings = crate::beam::ModalSettings { modes: modal.modes, about: /* map modal.about */ };
-//     progress.set_total(1);
-//     let sol = match crate::beam::solve_modal(&model, &settings) {
-//         Ok(s) => s,
-//         Err(e) => return TaskOutcome::Failed(format!("modal solve: {e}")),
-//     };
-//     progress.advance(1);
-//     for (i, (f, z)) in sol.frequencies_hz.iter().zip(&sol.damping_ratio).enumerate() {
-//         sink.mode(crate::study::sink::ModeRow::from_frequency(None, i, *f, *z));
-//         sink.metric(&format!("freq_{i}_hz"), *f, "Hz");
-//     }
-//     TaskOutcome::Ok
-// }

@@ -1,0 +1,106 @@
+//! Helpers shared by the adapters: the solver's wing from the study's wing section, solver
+//! statuses as task outcomes, and solver states as sink rows (beam axis in G, span loads).
+
+use nalgebra::Vector3;
+
+use crate::beam::{BeamModel, BeamState, SolveStatus};
+use crate::math::rotation::{crv_to_rotation, rotation_to_crv};
+use crate::study::sink::{SpanLoadRow, TaskOutcome, TaskSink};
+use crate::study::spec::{SupportSpec, WingPreset, WingSpec};
+use crate::wing::{Support, WingDefinition};
+
+/// The solver's wing from the study's wing section (factors applied to custom wings too).
+pub fn wing_definition(w: &WingSpec) -> WingDefinition {
+    let support = match w.support {
+        SupportSpec::Hinge => Support::Hinge,
+        SupportSpec::Cantilever => Support::Cantilever,
+    };
+    match w.preset {
+        WingPreset::Hale => WingDefinition::hale(w.stiffness_factor, w.torsion_factor, support, w.elements),
+        // validate() guarantees every custom field is present.
+        WingPreset::Custom => WingDefinition {
+            semi_span_m: w.semi_span_m.unwrap_or_default(),
+            chord_m: w.chord_m.unwrap_or_default(),
+            elastic_axis: w.elastic_axis.unwrap_or_default(),
+            mass_axis: w.mass_axis.unwrap_or_default(),
+            mass_per_length_kg_m: w.mass_per_length_kg_m.unwrap_or_default(),
+            inertia_per_length_kg_m: w.inertia_per_length_kg_m.unwrap_or_default(),
+            ea_n: w.ea_n.unwrap_or_default(),
+            ga_n: w.ga_n.unwrap_or_default(),
+            gj_nm2: w.gj_nm2.unwrap_or_default() * w.stiffness_factor * w.torsion_factor,
+            ei_flap_nm2: w.ei_flap_nm2.unwrap_or_default() * w.stiffness_factor,
+            ei_chord_nm2: w.ei_chord_nm2.unwrap_or_default(),
+            support,
+            elements: w.elements,
+        },
+    }
+}
+
+/// A solver status as a task outcome; `what` names the iteration in the reason.
+pub fn outcome(status: SolveStatus, what: &str, message: Option<String>) -> TaskOutcome {
+    let why = |default: String| message.clone().map_or(default.clone(), |m| format!("{what}: {m}"));
+    match status {
+        SolveStatus::Converged => TaskOutcome::Ok,
+        SolveStatus::MaxIterations => {
+            TaskOutcome::MaxIterations(why(format!("{what}: iteration limit reached")))
+        }
+        SolveStatus::Diverged => TaskOutcome::Diverged(why(format!("{what}: diverged"))),
+    }
+}
+
+/// Record the deformed beam axis in G: node positions `R_G = origin + C^{GA} R_A` (m) and the
+/// CRV of `C^{GB} = C^{GA} C^{AB}(ψ)` (rad).
+pub fn beam_snapshot(sink: &mut dyn TaskSink, step: usize, t_s: f64, model: &BeamModel, state: &BeamState) {
+    let c_ga = state.body.c_ga();
+    let n = model.node_count();
+    let positions: Vec<[f64; 3]> = (0..n).map(|i| state.position_global(i).into()).collect();
+    let crv: Vec<[f64; 3]> =
+        (0..n).map(|i| rotation_to_crv(&(c_ga * crv_to_rotation(&state.crv(i)))).into()).collect();
+    sink.beam_snapshot(step, t_s, &positions, &crv);
+}
+
+/// Span loads in A: each station's aerodynamic force (N, in A) over its tributary span, half
+/// the undeformed distance to its neighbours (m); `y_span_m` is the undeformed spanwise
+/// coordinate of the station (x_A of its beam node, m).
+pub fn span_loads(
+    sink: &mut dyn TaskSink,
+    step: usize,
+    t_s: f64,
+    model: &BeamModel,
+    station_force: &[Vector3<f64>],
+) {
+    let x: Vec<f64> = model.positions.iter().map(|p| p.x).collect();
+    let n = x.len().min(station_force.len());
+    let rows: Vec<SpanLoadRow> = (0..n)
+        .map(|i| {
+            let lo = if i == 0 { x[0] } else { 0.5 * (x[i - 1] + x[i]) };
+            let hi = if i + 1 == x.len() { x[i] } else { 0.5 * (x[i] + x[i + 1]) };
+            let width = (hi - lo).abs().max(f64::MIN_POSITIVE);
+            let f = station_force[i] / width;
+            SpanLoadRow { station: i, y_span_m: x[i], force_n_per_m: [f.x, f.y, f.z] }
+        })
+        .collect();
+    sink.span_loads(step, t_s, &rows);
+}
+
+/// Tip displacement metrics over the semi-span L: in G (`tip_d{x,y,z}_over_l`, tip position in
+/// G minus the undeformed tip at the same attitude and origin) and in A
+/// (`tip_d{x,y,z}_a_over_l`), and `sweep_deg` = atan(Δy_A / (L + Δx_A)).
+pub fn tip_metrics(
+    sink: &mut dyn TaskSink,
+    model: &BeamModel,
+    state: &BeamState,
+    tip: usize,
+    semi_span_m: f64,
+) {
+    let d_a = state.position(tip) - model.positions[tip];
+    let d_g = state.body.c_ga() * d_a;
+    let l = semi_span_m;
+    for (name, v) in [("x", d_g.x), ("y", d_g.y), ("z", d_g.z)] {
+        sink.metric(&format!("tip_d{name}_over_l"), v / l, "1");
+    }
+    for (name, v) in [("x", d_a.x), ("y", d_a.y), ("z", d_a.z)] {
+        sink.metric(&format!("tip_d{name}_a_over_l"), v / l, "1");
+    }
+    sink.metric("sweep_deg", (d_a.y / (l + d_a.x)).atan().to_degrees(), "deg");
+}

@@ -1,0 +1,110 @@
+//! The analysis-kind adapters end to end: tiny studies run through the built binary, their
+//! rows read back with polars.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use flexwing::lake::Table;
+use flexwing::lake::read::{collect, scan};
+use polars::prelude::*;
+
+const BIN: &str = env!("CARGO_BIN_EXE_flexwing");
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("study_kinds").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Write `text` as a study and run it into `<dir>/lake`; returns the lake and the output.
+fn run(dir: &Path, text: &str) -> (PathBuf, Output) {
+    let file = dir.join("study.yaml");
+    std::fs::write(&file, text).unwrap();
+    let lake = dir.join("lake");
+    let out = Command::new(BIN)
+        .args(["run", file.to_str().unwrap(), "--out", lake.to_str().unwrap(), "--jobs", "2"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .output()
+        .unwrap();
+    (lake, out)
+}
+
+fn table(lake: &Path, t: Table) -> DataFrame {
+    collect(scan(lake, t).unwrap()).unwrap()
+}
+
+fn f64s(df: &DataFrame, c: &str) -> Vec<f64> {
+    let ca = df.column(c).unwrap().f64().unwrap();
+    (0..ca.len()).map(|i| ca.get(i).unwrap()).collect()
+}
+
+fn i64s(df: &DataFrame, c: &str) -> Vec<i64> {
+    let ca = df.column(c).unwrap().i64().unwrap();
+    (0..ca.len()).map(|i| ca.get(i).unwrap()).collect()
+}
+
+fn strs(df: &DataFrame, c: &str) -> Vec<String> {
+    let ca = df.column(c).unwrap().str().unwrap();
+    (0..ca.len()).map(|i| ca.get(i).unwrap_or("").to_owned()).collect()
+}
+
+/// Metrics of a single-task lake, by name.
+fn metrics(lake: &Path) -> HashMap<String, f64> {
+    let df = table(lake, Table::Metrics);
+    strs(&df, "name").into_iter().zip(f64s(&df, "value")).collect()
+}
+
+fn assert_ok(lake: &Path, out: &Output) {
+    let runs = table(lake, Table::Runs);
+    let status = strs(&runs, "status");
+    let error = strs(&runs, "error");
+    assert!(
+        out.status.success() && status.iter().all(|s| s == "ok"),
+        "status {status:?} {error:?}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Cantilevered HALE semi-span: mode rows with ascending frequencies; the first flap mode
+/// matches the Euler–Bernoulli cantilever, f = (1.8751²/2π) √(EI / (m L⁴)), within 1 %.
+#[test]
+fn modal_study_writes_modes() {
+    let dir = scratch("modal");
+    let (lake, out) = run(
+        &dir,
+        "study: tiny_modal\nkind: modal\nwing: { support: cantilever, elements: 8 }\nmodal: { modes: 4 }\n",
+    );
+    assert_ok(&lake, &out);
+    let modes = table(&lake, Table::Modes).sort(["mode"], Default::default()).unwrap();
+    assert_eq!(i64s(&modes, "mode"), [0, 1, 2, 3]);
+    let f = f64s(&modes, "freq_hz");
+    assert!(f.windows(2).all(|w| w[0] <= w[1]), "{f:?}");
+    let expected = 1.8751_f64.powi(2) / (2.0 * std::f64::consts::PI) * (2e4 / (0.75 * 16f64.powi(4))).sqrt();
+    assert!((f[0] - expected).abs() / expected < 0.01, "first flap {} Hz vs {expected} Hz", f[0]);
+    assert_eq!(metrics(&lake)["freq_0_hz"], f[0]);
+}
+
+/// A small tip force on the cantilever: tip deflection P L³ / (3 EI) within 0.5 %, and the
+/// deformed axis in beam_snapshots.
+#[test]
+fn structural_static_study_matches_the_linear_cantilever() {
+    let dir = scratch("static");
+    let (lake, out) = run(
+        &dir,
+        "study: tiny_static\nkind: structural_static\nwing: { support: cantilever, elements: 8 }\n\
+         loads: { tip_force_n: [0.0, 0.0, 1.0] }\n",
+    );
+    assert_ok(&lake, &out);
+    let m = metrics(&lake);
+    let expected = 1.0 * 16f64.powi(3) / (3.0 * 2e4);
+    let dz = m["tip_dz_m"];
+    assert!((dz - expected).abs() / expected < 0.005, "tip deflection {dz} m vs {expected} m");
+    assert!((m["tip_dz_over_l"] - dz / 16.0).abs() < 1e-12);
+    let snap = table(&lake, Table::BeamSnapshots).sort(["node"], Default::default()).unwrap();
+    assert_eq!(snap.height(), 17);
+    let z = f64s(&snap, "z_m");
+    assert!((z[16] - dz).abs() < 1e-12 && z[0].abs() < 1e-12);
+}
