@@ -108,3 +108,55 @@ fn structural_static_study_matches_the_linear_cantilever() {
     let z = f64s(&snap, "z_m");
     assert!((z[16] - dz).abs() < 1e-12 && z[0].abs() < 1e-12);
 }
+
+/// Trim of the σ = 1 HALE wing for 488 N at 25 m/s and 20 km (coarse: 16 elements, 2
+/// chordwise panels): the lift meets the target, the body-frame tip deflection is the paper's
+/// Fig. 2 value (Δz ≈ 0.22 L, Δx ≈ −3 % L) within the coarse-mesh bands of
+/// tests/aeroelastic_static.rs, and the span loads integrate to the total force in A. The
+/// static_aeroelastic kind at the trimmed pitch gives the same lift.
+#[test]
+fn trim_and_static_aeroelastic_studies_write_equilibria() {
+    let dir = scratch("trim");
+    let wing = "wing: { stiffness_factor: 1.0, elements: 16 }\n";
+    let aero = "aero: { chordwise_panels: 2, wake_chords: 10.0, wake: prescribed }\n";
+    let (lake, out) = run(
+        &dir,
+        &format!(
+            "study: tiny_trim\nkind: trim\n{wing}flight: {{ speed_mps: 25.0, trim_lift_n: 488.0 }}\n{aero}"
+        ),
+    );
+    assert_ok(&lake, &out);
+    let m = metrics(&lake);
+    assert!((m["lift_n"] - 488.0).abs() < 488.0 * 1e-4, "lift {}", m["lift_n"]);
+    assert!(m["pitch_deg"] > 0.0 && m["pitch_deg"] < 10.0, "pitch {}", m["pitch_deg"]);
+    assert!((m["tip_dz_a_over_l"] - 0.22).abs() / 0.22 < 0.15, "Δz/L {}", m["tip_dz_a_over_l"]);
+    assert!((-m["tip_dx_a_over_l"] - 0.03).abs() / 0.03 < 0.30, "Δx/L {}", m["tip_dx_a_over_l"]);
+    assert!((0.1..0.4).contains(&m["sweep_deg"].abs()), "sweep {}°", m["sweep_deg"]);
+    let loads = table(&lake, Table::SpanLoads).sort(["station"], Default::default()).unwrap();
+    assert_eq!(loads.height(), 33);
+    let (y, fz) = (f64s(&loads, "y_span_m"), f64s(&loads, "fz_n_per_m"));
+    let total: f64 = (0..y.len())
+        .map(|i| {
+            let lo = if i == 0 { y[0] } else { 0.5 * (y[i - 1] + y[i]) };
+            let hi = if i + 1 == y.len() { y[i] } else { 0.5 * (y[i] + y[i + 1]) };
+            fz[i] * (hi - lo)
+        })
+        .sum();
+    assert!((total - m["lift_n"]).abs() < 0.005 * m["lift_n"], "∫ fz = {total} N");
+    let snap = table(&lake, Table::BeamSnapshots).sort(["node"], Default::default()).unwrap();
+    let z = f64s(&snap, "z_m");
+    assert!((z[32] - m["tip_dz_over_l"] * 16.0).abs() < 1e-9, "snapshot tip in G");
+
+    let dir = scratch("static_aeroelastic");
+    let pitch = m["pitch_deg"];
+    let (lake, out) = run(
+        &dir,
+        &format!(
+            "study: tiny_static_aero\nkind: static_aeroelastic\n{wing}flight: {{ speed_mps: 25.0, pitch_deg: {pitch} }}\n{aero}"
+        ),
+    );
+    assert_ok(&lake, &out);
+    let s = metrics(&lake);
+    assert!((s["lift_n"] - 488.0).abs() < 0.01 * 488.0, "lift at the trim pitch {}", s["lift_n"]);
+    assert_eq!(s["pitch_deg"], pitch);
+}

@@ -3,8 +3,10 @@
 //! Adapters are the only place where the study layer calls the numerics. A solver error,
 //! non-convergence or divergence becomes a [`TaskOutcome`], never a panic or an early exit.
 
+pub mod aero;
 pub mod common;
 pub mod modal;
+pub mod static_aeroelastic;
 pub mod structural_static;
 
 use super::sink::{Progress, TaskOutcome, TaskSink};
@@ -22,10 +24,11 @@ pub fn execute(task: &ResolvedTask, sink: &mut dyn TaskSink, progress: &dyn Prog
     match task.config.kind {
         AnalysisKind::Modal => modal::run(&task.config, sink, progress),
         AnalysisKind::StructuralStatic => structural_static::run(&task.config, sink, progress),
-        AnalysisKind::StaticAeroelastic
-        | AnalysisKind::Trim
-        | AnalysisKind::Flutter
-        | AnalysisKind::Manoeuvre
-        | AnalysisKind::OptimalControl => TaskOutcome::Failed(NOT_IMPLEMENTED.to_owned()),
+        AnalysisKind::StaticAeroelastic | AnalysisKind::Trim => {
+            static_aeroelastic::run(&task.config, sink, progress)
+        }
+        AnalysisKind::Flutter | AnalysisKind::Manoeuvre | AnalysisKind::OptimalControl => {
+            TaskOutcome::Failed(NOT_IMPLEMENTED.to_owned())
+        }
     }
 }
