@@ -160,3 +160,62 @@ fn trim_and_static_aeroelastic_studies_write_equilibria() {
     assert!((s["lift_n"] - 488.0).abs() < 0.01 * 488.0, "lift at the trim pitch {}", s["lift_n"]);
     assert_eq!(s["pitch_deg"], pitch);
 }
+
+const ROLL: &str = "\
+study: tiny_roll
+kind: manoeuvre
+wing: { stiffness_factor: 10.0, elements: 8 }
+flight: { speed_mps: 25.0, trim_lift_n: 488.0 }
+aero: { chordwise_panels: 2, wake_chords: 10.0, wake: prescribed }
+simulation: { duration_s: 5.0, snapshot_every_steps: 50 }
+control: { aileron_deg: [[0.0, 0.0], [1.0, 8.0], [2.0, 8.0], [3.0, 0.0]] }
+";
+
+/// A coarse roll of the stiff (σ = 10) hinged wing: trimmed start (F_Z = 488 N, F_X = 0),
+/// antisymmetric ailerons, snapshots every 50 steps, metrics consistent with the rows, and
+/// the rigid-wing balance F_X / L₀ = −cos φ sin φ once it has settled (within 2 %, as in
+/// tests/aeroelastic_dynamic.rs). A run whose FSI cannot converge ends `diverged` with its
+/// reason and keeps the rows before the failing step.
+#[test]
+fn manoeuvre_study_writes_the_time_history() {
+    let dir = scratch("roll");
+    let (lake, out) = run(&dir, ROLL);
+    assert_ok(&lake, &out);
+    let ts = table(&lake, Table::Timeseries).sort(["step"], Default::default()).unwrap();
+    assert_eq!(ts.height(), 251, "dt = 1 / (2 · 25) s over 5 s, plus the initial state");
+    let (t, roll, fx, fz) = (f64s(&ts, "t_s"), f64s(&ts, "roll_deg"), f64s(&ts, "fx_n"), f64s(&ts, "fz_n"));
+    assert!(t.windows(2).all(|w| (w[1] - w[0] - 0.02).abs() < 1e-9));
+    assert!(fx[0].abs() < 1e-3 && (fz[0] - 488.0).abs() < 0.05, "trimmed start: {} {}", fx[0], fz[0]);
+    let (left, right) = (f64s(&ts, "aileron_left_deg"), f64s(&ts, "aileron_right_deg"));
+    assert!((right[75] - 8.0).abs() < 1e-9 && (left[75] + 8.0).abs() < 1e-9, "t = 1.5 s: β = ±8°");
+    let m = metrics(&lake);
+    let n = roll.len() - 1;
+    assert_eq!(m["settled_roll_deg"], roll[n]);
+    assert!(roll[n] > 3.0, "the ailerons roll the starboard wing up: {}°", roll[n]);
+    let peak = fx.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+    assert!((m["peak_side_force_ratio"] - peak / m["initial_lift_n"]).abs() < 1e-12);
+    assert_eq!(m["decay_window_start_s"], 3.5);
+    assert!(m["decay_rate_n_per_s"].abs() < 2.0, "a rigid wing keeps its side force");
+    let phi = roll[n].to_radians();
+    let ratio = -fx[n] / m["initial_lift_n"];
+    assert!((ratio - phi.cos() * phi.sin()).abs() / ratio < 0.02, "F_X/L0 {ratio} at φ = {phi} rad");
+    let snap = table(&lake, Table::BeamSnapshots);
+    let steps: std::collections::BTreeSet<i64> = i64s(&snap, "step").into_iter().collect();
+    assert_eq!(steps.into_iter().collect::<Vec<_>>(), [0, 50, 100, 150, 200, 250]);
+    assert_eq!(snap.height(), 6 * 17);
+    assert_eq!(table(&lake, Table::SpanLoads).height(), 6 * 17);
+
+    let dir = scratch("roll_diverged");
+    let (lake, out) = run(
+        &dir,
+        &ROLL.replace(
+            "snapshot_every_steps: 50",
+            "snapshot_every_steps: 50, fsi_max_iterations: 2, fsi_tolerance: 1e-14",
+        ),
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let runs = table(&lake, Table::Runs);
+    assert_eq!(strs(&runs, "status"), ["diverged"]);
+    assert!(strs(&runs, "error")[0].contains("FSI did not converge"), "{:?}", strs(&runs, "error"));
+    assert_eq!(table(&lake, Table::Timeseries).height(), 1, "the initial state is kept");
+}

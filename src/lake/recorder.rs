@@ -136,12 +136,17 @@ impl TaskSink for TaskRecorder {
     }
 
     fn timeseries(&mut self, r: TimeseriesRow) {
-        let mut row = vec![i(r.step), f(r.t_s), f(r.roll_deg)];
+        let mut row = vec![i(r.step), f(r.t_s), f(r.roll_deg), f(r.roll_rate_dps)];
         row.extend(r.force_n.iter().map(|&v| f(v)));
+        row.push(f(r.lift_n));
         row.extend(r.aileron_deg.iter().map(|&v| f(v)));
         row.extend(r.tip_right_m.iter().map(|&v| f(v)));
         row.extend(r.tip_left_m.iter().map(|&v| f(v)));
+        row.extend(r.tip_twist_deg.iter().map(|&v| f(v)));
         row.push(f(r.sideslip_velocity_mps));
+        row.push(f(r.sideslip_position_m));
+        row.push(f(r.kinetic_energy_j));
+        row.push(f(r.strain_energy_j));
         row.push(i(r.fsi_iterations));
         self.push(Table::Timeseries, row);
     }

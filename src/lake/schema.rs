@@ -96,9 +96,11 @@ impl Table {
                 for c in [
                     "t_s",
                     "roll_deg",
+                    "roll_rate_dps",
                     "fx_n",
                     "fy_n",
                     "fz_n",
+                    "lift_n",
                     "aileron_left_deg",
                     "aileron_right_deg",
                     "tip_right_x_m",
@@ -107,7 +109,12 @@ impl Table {
                     "tip_left_x_m",
                     "tip_left_y_m",
                     "tip_left_z_m",
+                    "tip_twist_left_deg",
+                    "tip_twist_right_deg",
                     "sideslip_velocity_mps",
+                    "sideslip_position_m",
+                    "kinetic_energy_j",
+                    "strain_energy_j",
                 ] {
                     v.push(col(c, Float64, false));
                 }

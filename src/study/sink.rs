@@ -45,16 +45,29 @@ pub struct TimeseriesRow {
     pub t_s: f64,
     /// Roll angle, deg (positive raises the starboard wing).
     pub roll_deg: f64,
-    /// Total aerodynamic force in G, N: lateral (spanwise), chordwise, vertical.
+    /// Roll rate, deg/s.
+    pub roll_rate_dps: f64,
+    /// Total aerodynamic force in G, N: lateral (spanwise, the paper's F_X), chordwise, vertical.
     pub force_n: [f64; 3],
+    /// Lift: the aerodynamic force normal to the free stream, √(F_X² + F_Z²), N (the banked
+    /// wing's lift; F_Z alone is its vertical part).
+    pub lift_n: f64,
     /// Left and right aileron deflections, deg.
     pub aileron_deg: [f64; 2],
     /// Right (starboard) tip position in G, m.
     pub tip_right_m: [f64; 3],
     /// Left (port) tip position in G, m.
     pub tip_left_m: [f64; 3],
+    /// Elastic twist of the left and right tips about the beam axis, deg (nose up +).
+    pub tip_twist_deg: [f64; 2],
     /// Spanwise velocity of the hinge (side-slip), m/s.
     pub sideslip_velocity_mps: f64,
+    /// Spanwise position of the hinge (side-slip), m.
+    pub sideslip_position_m: f64,
+    /// Kinetic energy of the structure, J.
+    pub kinetic_energy_j: f64,
+    /// Strain energy of the structure, J.
+    pub strain_energy_j: f64,
     /// Fluid-structure iterations of this step.
     pub fsi_iterations: usize,
 }

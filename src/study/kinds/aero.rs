@@ -123,8 +123,20 @@ impl AeroSetup {
         Ok((solution, flight, status))
     }
 
-    /// Metrics and tables of a static equilibrium (step `step`, time `t_s`).
+    /// Metrics and tables (step 0) of a static equilibrium.
     pub fn record_equilibrium(
+        &self,
+        sink: &mut dyn TaskSink,
+        eq: &StaticAeroelasticSolution,
+        flight: &FlightCondition,
+    ) {
+        self.equilibrium_metrics(sink, eq, flight);
+        beam_snapshot(sink, 0, 0.0, &self.model.beam, &eq.state);
+        span_loads(sink, 0, 0.0, &self.model.beam, &eq.forces.station_force);
+    }
+
+    /// Metrics of a static equilibrium: pitch, lift, drag, coupling iterations, tip displacement.
+    pub fn equilibrium_metrics(
         &self,
         sink: &mut dyn TaskSink,
         eq: &StaticAeroelasticSolution,
@@ -135,7 +147,5 @@ impl AeroSetup {
         sink.metric("drag_n", eq.drag_n, "N");
         sink.metric("coupling_iterations", eq.iterations as f64, "1");
         tip_metrics(sink, &self.model.beam, &eq.state, self.wing.tip_node(), self.wing.semi_span_m);
-        beam_snapshot(sink, 0, 0.0, &self.model.beam, &eq.state);
-        span_loads(sink, 0, 0.0, &self.model.beam, &eq.forces.station_force);
     }
 }

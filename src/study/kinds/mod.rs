@@ -5,6 +5,7 @@
 
 pub mod aero;
 pub mod common;
+pub mod manoeuvre;
 pub mod modal;
 pub mod static_aeroelastic;
 pub mod structural_static;
@@ -27,7 +28,8 @@ pub fn execute(task: &ResolvedTask, sink: &mut dyn TaskSink, progress: &dyn Prog
         AnalysisKind::StaticAeroelastic | AnalysisKind::Trim => {
             static_aeroelastic::run(&task.config, sink, progress)
         }
-        AnalysisKind::Flutter | AnalysisKind::Manoeuvre | AnalysisKind::OptimalControl => {
+        AnalysisKind::Manoeuvre => manoeuvre::run(&task.config, sink, progress),
+        AnalysisKind::Flutter | AnalysisKind::OptimalControl => {
             TaskOutcome::Failed(NOT_IMPLEMENTED.to_owned())
         }
     }

@@ -1,0 +1,195 @@
+//! `manoeuvre`: the time response of the hinged wing to a prescribed antisymmetric aileron
+//! input (β_R from `control.aileron_deg`, β_L = −β_R), started from the static equilibrium
+//! (trimmed for `flight.trim_lift_n`, else at `flight.pitch_deg`) whose frozen wake has the
+//! length of the dynamic run's wake, so that the run starts in equilibrium.
+//!
+//! Tables: `timeseries` (one row per step, step 0 the initial state), `beam_snapshots` (axis in
+//! G) and `span_loads` (force per unit span in A) at step 0 and every
+//! `simulation.snapshot_every_steps` steps. Metrics: those of the initial equilibrium
+//! (`pitch_deg`, `lift_n`, tip displacement, ...), `initial_lift_n` (F_Z at t = 0),
+//! `peak_side_force_ratio` (max |F_X| / initial lift) and `peak_side_force_time_s`,
+//! `decay_rate_n_per_s` (least-squares slope of the side force, F_X signed so that its peak is
+//! positive, hence negative when it decays as in the paper's Table 2, over [`decay_window_start_s`,
+//! `decay_window_end_s`] = [return of the ailerons to zero + 0.5 s, end]; absent when the input
+//! does not end at zero or the window holds fewer than 2 steps), `settled_roll_deg` (roll at
+//! the end), `max_roll_deg` (the roll of largest magnitude, signed), `steps`,
+//! `mean_fsi_iterations`. A diverged step ends the task `diverged` with its reason; the rows
+//! up to it are kept and the metrics computed over them.
+
+use super::aero::setup;
+use super::common::{beam_snapshot, span_loads};
+use crate::aeroelastic::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus};
+use crate::manoeuvre::PiecewiseLinear;
+use crate::study::sink::{Progress, TaskOutcome, TaskSink, TimeseriesRow};
+use crate::study::task::TaskConfig;
+use crate::uvlm::wake_rows;
+
+/// Seconds after the ailerons return to zero before the decay window starts.
+pub const DECAY_WINDOW_DELAY_S: f64 = 0.5;
+
+/// Run a manoeuvre task.
+pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress) -> TaskOutcome {
+    let s = match setup(config, true) {
+        Ok(s) => s,
+        Err(o) => return o,
+    };
+    let sim_spec = config.simulation.clone().unwrap_or_default();
+    let control = config.control.clone().unwrap_or_default();
+    let input = match PiecewiseLinear::from_degrees(&control.aileron_deg) {
+        Ok(i) => i,
+        Err(e) => return TaskOutcome::Failed(format!("control.aileron_deg: {e}")),
+    };
+    let speed = s.flight.speed_mps;
+    let dt = sim_spec.dt_s.unwrap_or(s.wing.chord_m / (s.aero.chordwise_panels as f64 * speed));
+    let rows = wake_rows(s.aero.wake_chords, s.wing.chord_m, speed, dt);
+    let uvlm = s.uvlm(rows as f64 * speed * dt);
+    let steps = (sim_spec.duration_s / dt).round() as usize;
+    progress.set_total(steps as u64 + 1);
+    let (eq, flight, status) = match s.equilibrium(&uvlm, sink) {
+        Ok(x) => x,
+        Err(o) => return o,
+    };
+    s.equilibrium_metrics(sink, &eq, &flight);
+    if status != TaskOutcome::Ok {
+        return status;
+    }
+    progress.advance(1);
+    let coupling = DynamicCouplingSettings {
+        max_iterations: sim_spec.fsi_max_iterations,
+        tolerance: sim_spec.fsi_tolerance,
+        ..DynamicCouplingSettings::default()
+    };
+    let mut sim = match AeroelasticSimulation::new(&s.model, &eq.state, flight, uvlm, coupling, dt, rows) {
+        Ok(x) => x,
+        Err(e) => return TaskOutcome::Failed(format!("dynamic start: {e}")),
+    };
+    let every = sim_spec.snapshot_every_steps;
+    let beam = &s.model.beam;
+    let mut records = Vec::with_capacity(steps + 1);
+    let mut record = |sink: &mut dyn TaskSink, sim: &AeroelasticSimulation, n: usize| {
+        let r = sim.record();
+        sink.timeseries(row(n, &r));
+        if n == 0 || (every > 0 && n % every == 0) {
+            beam_snapshot(sink, n, r.t_s, beam, &sim.beam);
+            span_loads(sink, n, r.t_s, beam, &sim.forces().station_force);
+        }
+        records.push(r);
+    };
+    record(sink, &sim, 0);
+    let mut outcome = TaskOutcome::Ok;
+    for n in 1..=steps {
+        match sim.step(&input) {
+            Ok(StepStatus::Converged) => record(sink, &sim, n),
+            Ok(StepStatus::Diverged(why)) => {
+                outcome = TaskOutcome::Diverged(why);
+                break;
+            }
+            Err(e) => {
+                outcome = TaskOutcome::Failed(format!("time step {n}: {e}"));
+                break;
+            }
+        }
+        progress.advance(1);
+    }
+    manoeuvre_metrics(sink, &records, return_time(&control.aileron_deg));
+    outcome
+}
+
+/// One timeseries row from a step record.
+fn row(step: usize, r: &StepRecord) -> TimeseriesRow {
+    let f = r.force_g;
+    TimeseriesRow {
+        step,
+        t_s: r.t_s,
+        roll_deg: r.roll_rad.to_degrees(),
+        roll_rate_dps: r.roll_rate_rad_s.to_degrees(),
+        force_n: [f.x, f.y, f.z],
+        lift_n: f.x.hypot(f.z),
+        aileron_deg: [r.aileron_rad.0.to_degrees(), r.aileron_rad.1.to_degrees()],
+        tip_right_m: r.tip_right_g.into(),
+        tip_left_m: r.tip_left_g.into(),
+        tip_twist_deg: [r.tip_twist_rad.0.to_degrees(), r.tip_twist_rad.1.to_degrees()],
+        sideslip_velocity_mps: r.sideslip_velocity_mps,
+        sideslip_position_m: r.sideslip_position_m,
+        kinetic_energy_j: r.kinetic_energy_j,
+        strain_energy_j: r.strain_energy_j,
+        fsi_iterations: r.fsi_iterations,
+    }
+}
+
+/// The time from which the input stays at zero: the first of the trailing zero breakpoints;
+/// `None` when the input does not end at zero.
+pub fn return_time(points: &[[f64; 2]]) -> Option<f64> {
+    let last = points.last()?;
+    if last[1] != 0.0 {
+        return None;
+    }
+    let k = points.iter().rposition(|p| p[1] != 0.0).map_or(0, |k| k + 1);
+    Some(points[k][0])
+}
+
+/// Least-squares slope of `y` over `t` (None with fewer than 2 distinct times).
+pub fn slope(t: &[f64], y: &[f64]) -> Option<f64> {
+    let n = t.len() as f64;
+    if t.len() < 2 {
+        return None;
+    }
+    let (mt, my) = (t.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
+    let sxy: f64 = t.iter().zip(y).map(|(x, v)| (x - mt) * (v - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+fn manoeuvre_metrics(sink: &mut dyn TaskSink, records: &[StepRecord], t_return: Option<f64>) {
+    let (Some(first), Some(last)) = (records.first(), records.last()) else { return };
+    let lift0 = first.force_g.z;
+    sink.metric("initial_lift_n", lift0, "N");
+    sink.metric("steps", (records.len() - 1) as f64, "1");
+    sink.metric("final_time_s", last.t_s, "s");
+    if records.len() > 1 {
+        let fsi: usize = records[1..].iter().map(|r| r.fsi_iterations).sum();
+        sink.metric("mean_fsi_iterations", fsi as f64 / (records.len() - 1) as f64, "1");
+    }
+    if let Some(peak) = records.iter().max_by(|a, b| a.force_g.x.abs().total_cmp(&b.force_g.x.abs())) {
+        sink.metric("peak_side_force_ratio", peak.force_g.x.abs() / lift0, "1");
+        sink.metric("peak_side_force_n", peak.force_g.x, "N");
+        sink.metric("peak_side_force_time_s", peak.t_s, "s");
+    }
+    // Side force measured in the direction of its peak, so that a decay is negative (Table 2).
+    let sign = records
+        .iter()
+        .map(|r| r.force_g.x)
+        .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .map_or(1.0, f64::signum);
+    if let Some(tr) = t_return {
+        let start = tr + DECAY_WINDOW_DELAY_S;
+        let window: Vec<&StepRecord> = records.iter().filter(|r| r.t_s >= start - 1e-9).collect();
+        let t: Vec<f64> = window.iter().map(|r| r.t_s).collect();
+        let fx: Vec<f64> = window.iter().map(|r| sign * r.force_g.x).collect();
+        if let Some(k) = slope(&t, &fx) {
+            sink.metric("decay_rate_n_per_s", k, "N/s");
+            sink.metric("decay_window_start_s", start, "s");
+            sink.metric("decay_window_end_s", last.t_s, "s");
+        }
+    }
+    sink.metric("settled_roll_deg", last.roll_rad.to_degrees(), "deg");
+    if let Some(m) = records.iter().max_by(|a, b| a.roll_rad.abs().total_cmp(&b.roll_rad.abs())) {
+        sink.metric("max_roll_deg", m.roll_rad.to_degrees(), "deg");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn return_time_and_slope() {
+        assert_eq!(return_time(&[[0.0, 0.0], [1.0, 8.0], [3.0, 8.0], [4.0, 0.0], [5.0, 0.0]]), Some(4.0));
+        assert_eq!(return_time(&[[0.0, 0.0], [1.0, 8.0]]), None);
+        assert_eq!(return_time(&[[0.0, 0.0]]), Some(0.0));
+        let t = [0.0, 1.0, 2.0, 3.0];
+        let y: Vec<f64> = t.iter().map(|x| 2.0 - 0.5 * x).collect();
+        assert!((slope(&t, &y).unwrap() + 0.5).abs() < 1e-14);
+        assert_eq!(slope(&[1.0], &[1.0]), None);
+    }
+}
