@@ -1,20 +1,33 @@
-# Quickstart: natural frequencies of the paper's HALE wing (Table 1), one semi-span clamped at
-# its root, over the stiffness factor σ and the extra torsion factor. 12 tasks, seconds each.
+# Quickstart: a coarse roll manoeuvre of the paper's hinged HALE wing (Sec. III.B, Fig. 4 and
+# Table 2 at low resolution). Each wing is trimmed for 488 N at 25 m/s and 20 km, then rolled
+# by antisymmetric ailerons (β_R = −β_L = 10.5° from 1 s to 3 s, back to zero at 4 s). The
+# flexible wing (σ = 1.5) rolls less and starts rolling back once the ailerons return; the
+# stiff one (σ = 10) stays at its new roll angle. Side-slip lowers the peak side force.
+# 4 tasks, a few seconds each.
 #
 #   flexwing run studies/quickstart.yaml        # writes results/
 #   flexwing plan studies/quickstart.yaml --explain
 study: quickstart
-description: Natural frequencies of the cantilevered HALE semi-span over stiffness and torsion factors
-kind: modal
+description: Coarse roll manoeuvre of the hinged HALE wing over stiffness and side-slip
+kind: manoeuvre
 wing:
   preset: hale
-  support: cantilever
+  support: hinge
   elements: 16
-modal:
-  modes: 6
-  about: undeformed
+flight:
+  speed_mps: 25.0
+  altitude_m: 20000.0
+  trim_lift_n: 488.0
+aero:
+  chordwise_panels: 2
+  wake_chords: 10.0
+  wake: prescribed
+simulation:
+  duration_s: 6.0
+  snapshot_every_steps: 25
+control:
+  aileron_deg: [[0.0, 0.0], [1.0, 10.5], [3.0, 10.5], [4.0, 0.0]]
 sweep:
   product:
-    wing.stiffness_factor: [1.0, 1.1, 1.5, 2.0, 3.0, 10.0]
-  zip:
-    wing.torsion_factor: [1.0, 3.0]
+    wing.stiffness_factor: [1.5, 10.0]
+    flight.sideslip: [false, true]

@@ -416,6 +416,23 @@ fn quickstart_is_valid() {
 }
 
 #[test]
+fn every_paper_study_is_valid() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/paper");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{files:?}");
+    let mut args = vec!["validate"];
+    args.extend(files.iter().map(|f| s(f)));
+    let out = flexwing(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
 fn bench_still_works() {
     let out = flexwing(&["bench", "beam", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
