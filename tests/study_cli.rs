@@ -180,6 +180,18 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "wing.aileron.span_end",
         "expected span_end above span_start",
     ),
+    (
+        "study: bad\nkind: trim\nwing: { elements: 15 }\nflight: { trim_lift_n: 488.0 }\n",
+        ":3:19:",
+        "wing.elements",
+        "expected an even number of elements for a hinged wing",
+    ),
+    (
+        "study: bad\nkind: trim\nwing: { support: cantilever }\nflight: { trim_lift_n: 488.0, sideslip: true }\n",
+        ":4:41:",
+        "flight.sideslip",
+        "side-slip needs `wing.support: hinge`",
+    ),
 ];
 
 #[test]

@@ -128,7 +128,7 @@ pub struct WingSpec {
     #[serde(default = "one")]
     pub torsion_factor: f64,
     /// Quadratic beam elements on the modelled span (full span for `hinge`, semi-span for
-    /// `cantilever`). At least 1. Default: 32.
+    /// `cantilever`). At least 1; even for `hinge` (a node at mid-span). Default: 32.
     #[serde(default = "default_elements")]
     pub elements: usize,
     /// Aileron extent. Default: outer 25 % of each semi-span, last 25 % of the chord.
@@ -248,7 +248,8 @@ pub struct AeroSpec {
     /// Chordwise panels M (≥ 1). Default: 4.
     #[serde(default = "default_panels")]
     pub chordwise_panels: usize,
-    /// Spanwise panels on the modelled span (≥ 1). Default: none = two per beam element.
+    /// Spanwise panels on the modelled span: the lattice has one station per beam node, so
+    /// only two per beam element is accepted. Default: none = two per beam element.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spanwise_panels: Option<usize>,
     /// Wake length, chords (> 0). Default: 25.0.
