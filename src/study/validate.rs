@@ -134,7 +134,7 @@ pub fn validate(spec: &StudySpec) -> Issues {
         }
     }
     wing(&mut is, &root.key("wing"), &spec.wing);
-    if spec.wing.support == SupportSpec::Hinge && spec.wing.elements % 2 != 0 {
+    if spec.wing.support == SupportSpec::Hinge && !spec.wing.elements.is_multiple_of(2) {
         is.push(
             root.key("wing").key("elements"),
             format!(
@@ -146,16 +146,16 @@ pub fn validate(spec: &StudySpec) -> Issues {
     if spec.flight.as_ref().is_some_and(|f| f.sideslip) && spec.wing.support != SupportSpec::Hinge {
         is.push(root.key("flight").key("sideslip"), "side-slip needs `wing.support: hinge`");
     }
-    if let Some(n) = spec.aero.as_ref().and_then(|a| a.spanwise_panels) {
-        if n != 2 * spec.wing.elements {
-            is.push(
-                root.key("aero").key("spanwise_panels"),
-                format!(
-                    "expected {} (the lattice has one station per beam node, 2 per element), found {n}; or leave it out",
-                    2 * spec.wing.elements
-                ),
-            );
-        }
+    if let Some(n) = spec.aero.as_ref().and_then(|a| a.spanwise_panels)
+        && n != 2 * spec.wing.elements
+    {
+        is.push(
+            root.key("aero").key("spanwise_panels"),
+            format!(
+                "expected {} (the lattice has one station per beam node, 2 per element), found {n}; or leave it out",
+                2 * spec.wing.elements
+            ),
+        );
     }
     if let Some(f) = &spec.flight {
         flight(&mut is, &root.key("flight"), f, spec.kind);

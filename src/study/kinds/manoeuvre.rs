@@ -69,7 +69,7 @@ pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress
     let mut record = |sink: &mut dyn TaskSink, sim: &AeroelasticSimulation, n: usize| {
         let r = sim.record();
         sink.timeseries(row(n, &r));
-        if n == 0 || (every > 0 && n % every == 0) {
+        if n == 0 || (every > 0 && n.is_multiple_of(every)) {
             beam_snapshot(sink, n, r.t_s, beam, &sim.beam);
             span_loads(sink, n, r.t_s, beam, &sim.forces().station_force);
         }
