@@ -180,6 +180,18 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "wing.aileron.span_end",
         "expected span_end above span_start",
     ),
+    (
+        "study: bad\nkind: trim\nwing: { elements: 15 }\nflight: { trim_lift_n: 488.0 }\n",
+        ":3:19:",
+        "wing.elements",
+        "expected an even number of elements for a hinged wing",
+    ),
+    (
+        "study: bad\nkind: trim\nwing: { support: cantilever }\nflight: { trim_lift_n: 488.0, sideslip: true }\n",
+        ":4:41:",
+        "flight.sideslip",
+        "side-slip needs `wing.support: hinge`",
+    ),
 ];
 
 #[test]
@@ -331,7 +343,7 @@ fn unimplemented_kinds_are_recorded_as_failed_and_the_run_goes_on() {
     let file = write(
         &dir,
         "roll.yaml",
-        "study: roll\nkind: manoeuvre\nwing: { stiffness_factor: 1.0 }\nflight: { speed_mps: 25.0, trim_lift_n: 488.0 }\n\
+        "study: roll\nkind: optimal_control\nwing: { stiffness_factor: 1.0 }\nflight: { speed_mps: 25.0, trim_lift_n: 488.0 }\n\
          control:\n  aileron_deg: [[0.0, 0.0], [1.0, 8.0], [3.0, 8.0], [4.0, 0.0]]\n\
          sweep:\n  product:\n    wing.stiffness_factor: [1.0, 2.0, 3.0]\n    flight.sideslip: [false, true]\n",
     );
@@ -361,7 +373,7 @@ fn unimplemented_kinds_are_recorded_as_failed_and_the_run_goes_on() {
     assert_eq!(f64s("pitch_deg"), [None; 6], "trimmed, so no fixed pitch");
     assert_eq!(f64s("dt_s"), [Some(0.01); 6], "chord / (chordwise_panels * speed) = 1 / (4 * 25)");
     assert_eq!(f64s("altitude_m"), [Some(20000.0); 6]);
-    assert_eq!(f64s("tip_force_z_n"), [None; 6], "no loads in a manoeuvre");
+    assert_eq!(f64s("tip_force_z_n"), [None; 6], "no loads in an optimal control task");
     let ca = runs.column("sideslip").unwrap().bool().unwrap();
     let sideslip: Vec<Option<bool>> = (0..ca.len()).map(|i| ca.get(i)).collect();
     assert_eq!(sideslip, [false, true, false, true, false, true].map(Some));
@@ -412,6 +424,23 @@ fn the_checked_in_schema_is_not_stale() {
 fn quickstart_is_valid() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/quickstart.yaml");
     let out = flexwing(&["validate", s(&file)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn every_paper_study_is_valid() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/paper");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 3, "{files:?}");
+    let mut args = vec!["validate"];
+    args.extend(files.iter().map(|f| s(f)));
+    let out = flexwing(&args);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
