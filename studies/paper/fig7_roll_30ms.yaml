@@ -10,6 +10,7 @@ wing:
   support: hinge
   elements: 32
   torsion_factor: 3.0
+  aileron: { span_start: 0.5, span_end: 1.0, chord_fraction: 0.25 }   # as table2_roll.yaml
 flight:
   speed_mps: 30.0
   altitude_m: 20000.0
@@ -23,7 +24,7 @@ simulation:
   duration_s: 7.0
   snapshot_every_steps: 50
 control:
-  aileron_deg: [[0.0, 0.0], [1.0, 10.5], [3.0, 10.5], [4.0, 0.0]]
+  aileron_deg: [[0.0, 0.0], [0.5, 10.2], [3.5, 10.2], [4.0, 0.0]]   # the Table 2 input (Fig. 3)
 sweep:
   product:
     wing.stiffness_factor: [1.1, 10.0]

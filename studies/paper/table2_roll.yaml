@@ -3,11 +3,14 @@
 # elements, 4 chordwise panels (dt = c / (M U) = 0.01 s). Metrics peak_side_force_ratio
 # (Table 2 max F_X/F_Z) and decay_rate_n_per_s (window from 4.5 s to the end).
 #
-# Aileron amplitude: the paper's Fig. 3 values are not in its text. Calibrated on σ = 10
-# without side-slip (16 elements, 4 chordwise panels, prescribed wake of 10 chords) with this
-# input shape: A = 10.5° (the paper's travel limit of Sec. III.C) settles at 15.8° of roll,
-# peak F_X/L0 = 26 %; A = 22° settles at 33.2° with peak F_X/L0 = 45.9 %, the paper's 33° and
-# 45.7 %. The file keeps the 10.5° limit; set 22.0 to compare with Table 2 directly.
+# Aileron: the paper gives neither its span nor the amplitude of Fig. 3. With the default
+# span (outer 25 % of each semi-span) σ = 10 needs about 22° (beyond the ±10.5° travel) to
+# settle at the paper's 33°. Here the ailerons cover the outer half of each semi-span, deployed
+# in 0.5 s (fully deployed and rolling steadily well before 2 s, back to zero at 4 s): at paper
+# resolution with a 25-chord prescribed wake, A = 10.2° settles σ = 10 (no side-slip) at 33.2°
+# with peak F_X/L0 = 0.460 (the paper: 33° and 45.7 %);
+# `cargo run --release --example roll_coarse` with PANELS=4 ELEMENTS=32 AILERON_START=0.5
+# RAMP_S=0.5 WAKE_CHORDS=25 reproduces the calibration.
 study: table2_roll
 description: Roll manoeuvre over σ with and without side-slip (paper Table 2, Fig. 4)
 kind: manoeuvre
@@ -15,6 +18,7 @@ wing:
   preset: hale
   support: hinge
   elements: 32
+  aileron: { span_start: 0.5, span_end: 1.0, chord_fraction: 0.25 }
 flight:
   speed_mps: 25.0
   altitude_m: 20000.0
@@ -27,7 +31,7 @@ simulation:
   duration_s: 7.0
   snapshot_every_steps: 50
 control:
-  aileron_deg: [[0.0, 0.0], [1.0, 10.5], [3.0, 10.5], [4.0, 0.0]]
+  aileron_deg: [[0.0, 0.0], [0.5, 10.2], [3.5, 10.2], [4.0, 0.0]]
 sweep:
   product:
     wing.stiffness_factor: [1.0, 1.1, 1.5, 2.0, 3.0, 10.0]
