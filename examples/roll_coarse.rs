@@ -5,7 +5,8 @@
 //!
 //! `cargo run --release --example roll_coarse -- [amplitude_deg] [sigma...]`, with the
 //! environment variables PANELS, ELEMENTS, WAKE_CHORDS, AILERON_START (fraction of the
-//! semi-span) and RAMP_S (aileron ramp time) to change the mesh and the input.
+//! semi-span) and RAMP_S (aileron ramp time) to change the mesh and the input, and
+//! HINGE_MASS_KG for a point mass at the hinge (the rest of the aircraft, for side-slip).
 
 use flexwing::aeroelastic::{
     AeroelasticModel, AeroelasticSimulation, AileronLayout, DynamicCouplingSettings, FlightCondition,
@@ -39,7 +40,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for sideslip in [false, true] {
             let start = std::time::Instant::now();
             let wing = WingDefinition::hale(sigma, 1.0, Support::Hinge, elements);
-            let model = AeroelasticModel::new(&wing, true, sideslip, panels, Some(&aileron))?;
+            let mut model = AeroelasticModel::new(&wing, true, sideslip, panels, Some(&aileron))?;
+            let hinge_mass = env("HINGE_MASS_KG", 0.0);
+            if hinge_mass > 0.0 {
+                model.beam.lumped_masses.push(flexwing::beam::LumpedMass {
+                    node: wing.root_node(),
+                    mass: hinge_mass,
+                    offset: nalgebra::Vector3::zeros(),
+                    inertia: nalgebra::Matrix3::zeros(),
+                });
+            }
             let t = trim(
                 &model,
                 speed,
