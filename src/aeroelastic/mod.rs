@@ -3,11 +3,18 @@
 //! and Fig. 2).
 
 pub mod dynamics;
+pub mod flutter;
+pub mod identification;
 pub mod model;
 pub mod statics;
 pub mod trim;
 
 pub use dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus};
+pub use flutter::{
+    FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution, FlutterStatus, PointStatus, SpeedPoint,
+    analyse_speed, flutter_analysis, symmetric_flutter_model,
+};
+pub use identification::{IdentifiedRoot, PencilSettings, damped_cosine, matrix_pencil};
 pub use model::{AeroelasticModel, AileronLayout, Side};
 pub use statics::{
     FlightCondition, StaticAeroelasticSolution, StaticCouplingSettings, solve_static_aeroelastic,

@@ -1,0 +1,586 @@
+//! Flutter and divergence of the wing about its deformed static equilibrium (the paper's
+//! Sec. III.A: σ = 1 at 4° pitch flutters at 21.4 m/s, 3.27 Hz), by time-domain
+//! identification.
+//!
+//! For each speed U of the sweep:
+//! 1. the static aeroelastic equilibrium at the fixed pitch (steady UVLM with a frozen wake
+//!    as long as the unsteady one, so that the time marching starts in equilibrium); when it
+//!    does not converge, the speed is a divergence candidate;
+//! 2. a small free response: the structural modes about that equilibrium (symmetrised for a
+//!    full-span wing) set the initial velocities, and the coupled beam–UVLM system marches
+//!    with the prescribed wake, time step `Δt = c / (M U)` (one chordwise panel per step);
+//! 3. the roots `s = σ + iω` of the response of several outputs (tip and mid-semi-span heave
+//!    and twist, tip in-plane displacement) by the multi-output matrix pencil
+//!    ([`super::identification`]); frequency `ω / 2π`, damping ratio `ζ = −σ / |s|`.
+//!
+//! The flutter speed is where the damping ratio of the critical root (the least damped of
+//! the significant oscillatory roots) first crosses zero: bracketed by the sweep, refined by
+//! bisection, and interpolated linearly in ζ between the bracket ends. A real root with
+//! σ > 0, or a static equilibrium that cannot be found, marks divergence.
+//!
+//! The symmetric model of the paper's cantilever semi-wing is [`symmetric_flutter_model`]:
+//! the full-span wing with its mid-span node clamped and its body frame held, which has
+//! a symmetry plane by construction (the paper notes the hinge does not change the flutter
+//! speed).
+
+use serde::{Deserialize, Serialize};
+
+use super::AeroelasticError;
+use super::dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepStatus};
+use super::identification::{IdentifiedRoot, PencilSettings, matrix_pencil};
+use super::model::AeroelasticModel;
+use super::statics::{FlightCondition, StaticCouplingSettings, solve_static_aeroelastic};
+use crate::beam::{BeamState, BodyDofs, SolveStatus, solve_modal};
+use crate::manoeuvre::inputs::NoInput;
+use crate::uvlm::{UvlmSettings, wake_rows};
+use crate::wing::{Support, WingDefinition};
+
+/// Settings of the flutter analysis (study files: `flutter:`; the first four fields are
+/// those of the study's `FlutterSpec`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct FlutterSettings {
+    /// Lowest speed of the sweep (m/s, > 0). Default 10.
+    pub speed_start_mps: f64,
+    /// Highest speed of the sweep (m/s, > `speed_start_mps`). Default 40.
+    pub speed_end_mps: f64,
+    /// Number of speeds of the sweep, end points included (≥ 2). Default 31.
+    pub speed_steps: usize,
+    /// Roots kept per speed, the largest amplitudes (≥ 1). Default 10.
+    pub modes: usize,
+    /// The bisection refines the flutter bracket until it is this narrow (m/s); 0 disables
+    /// it (the flutter speed is then interpolated in the sweep's bracket). Default 0.05.
+    pub refine_tolerance_mps: f64,
+    /// Wake length in chords, both of the frozen steady wake and of the unsteady one (–).
+    /// Default 30 (the paper's flutter study).
+    pub wake_chords: f64,
+    /// Simulated time of each free response (s, > 0). Default 3.
+    pub duration_s: f64,
+    /// Initial part of the response left out of the identification (s, ≥ 0). Default 0.1.
+    pub skip_s: f64,
+    /// Structural modes (symmetric ones for a full-span wing) whose shapes set the initial
+    /// velocities (≥ 1). Default 6.
+    pub excited_modes: usize,
+    /// Initial velocity of each excited mode at its largest component (m/s or rad/s, > 0).
+    /// Default 0.01.
+    pub excitation: f64,
+    /// Model order of the matrix pencil (poles, a pair counting 2; ≥ 2); roots are kept when
+    /// the order 4 lower finds them too. Default 16.
+    pub model_order: usize,
+    /// Roots with an amplitude below this fraction of the largest one are discarded, and
+    /// are not candidates for the critical root (–, in [0, 1)). Default 0.02.
+    pub min_amplitude: f64,
+    /// Oscillatory roots below this frequency are treated as real (Hz, ≥ 0). Default 0.05.
+    pub min_frequency_hz: f64,
+    /// Newmark numerical damping d of the responses (overrides the dynamic settings). The
+    /// undamped rule (0) lets the stiff axial modes ring and the Newton iterations fail at
+    /// coarse time steps; d adds a damping ratio of about d ω Δt / 2 to a mode of angular
+    /// frequency ω (0.001 to 0.002 at the paper's flutter point for the default). Default 0.01.
+    pub newmark_damping: f64,
+    /// FSI tolerance of the responses (overrides the dynamic settings; the perturbation
+    /// loads are small, so it must be tight). Default 1e-7.
+    pub fsi_tolerance: f64,
+}
+
+impl Default for FlutterSettings {
+    fn default() -> Self {
+        Self {
+            speed_start_mps: 10.0,
+            speed_end_mps: 40.0,
+            speed_steps: 31,
+            modes: 10,
+            refine_tolerance_mps: 0.05,
+            wake_chords: 30.0,
+            duration_s: 3.0,
+            skip_s: 0.1,
+            excited_modes: 6,
+            excitation: 0.01,
+            model_order: 16,
+            min_amplitude: 0.02,
+            min_frequency_hz: 0.05,
+            newmark_damping: 0.01,
+            fsi_tolerance: 1e-7,
+        }
+    }
+}
+
+impl FlutterSettings {
+    /// Check the ranges.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.speed_start_mps > 0.0 && self.speed_start_mps.is_finite()) {
+            return Err("speed_start_mps must be positive".into());
+        }
+        if !(self.speed_end_mps > self.speed_start_mps && self.speed_end_mps.is_finite()) {
+            return Err("speed_end_mps must exceed speed_start_mps".into());
+        }
+        if self.speed_steps < 2 {
+            return Err("speed_steps must be at least 2".into());
+        }
+        if self.modes == 0 {
+            return Err("modes must be at least 1".into());
+        }
+        if !(self.refine_tolerance_mps >= 0.0 && self.refine_tolerance_mps.is_finite()) {
+            return Err("refine_tolerance_mps must be non-negative".into());
+        }
+        if !(self.wake_chords > 0.0 && self.wake_chords.is_finite()) {
+            return Err("wake_chords must be positive".into());
+        }
+        if !(self.duration_s > 0.0 && self.duration_s.is_finite()) {
+            return Err("duration_s must be positive".into());
+        }
+        if !(self.skip_s >= 0.0 && self.skip_s < self.duration_s) {
+            return Err("skip_s must be in [0, duration_s)".into());
+        }
+        if self.excited_modes == 0 {
+            return Err("excited_modes must be at least 1".into());
+        }
+        if !(self.excitation > 0.0 && self.excitation.is_finite()) {
+            return Err("excitation must be positive".into());
+        }
+        if self.model_order < 2 {
+            return Err("model_order must be at least 2".into());
+        }
+        if !(0.0..1.0).contains(&self.min_amplitude) {
+            return Err("min_amplitude must be in [0, 1)".into());
+        }
+        if !(self.min_frequency_hz >= 0.0 && self.min_frequency_hz.is_finite()) {
+            return Err("min_frequency_hz must be non-negative".into());
+        }
+        if !(0.0..=0.5).contains(&self.newmark_damping) {
+            return Err("newmark_damping must be in [0, 0.5]".into());
+        }
+        if !(self.fsi_tolerance > 0.0 && self.fsi_tolerance < 1.0) {
+            return Err("fsi_tolerance must be in (0, 1)".into());
+        }
+        Ok(())
+    }
+
+    /// The speeds of the sweep (m/s).
+    pub fn speeds(&self) -> Vec<f64> {
+        let n = self.speed_steps;
+        (0..n)
+            .map(|i| {
+                self.speed_start_mps + (self.speed_end_mps - self.speed_start_mps) * i as f64 / (n - 1) as f64
+            })
+            .collect()
+    }
+}
+
+/// One root of the coupled system at one speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlutterRoot {
+    /// Index at this speed, by increasing frequency (–).
+    pub mode: usize,
+    /// Frequency ω / 2π (Hz); 0 for a real root.
+    pub freq_hz: f64,
+    /// Damping ratio ζ = −σ / |s| (–); < 0 grows.
+    pub damping_ratio: f64,
+    /// Real part σ of the root (1/s).
+    pub real: f64,
+    /// Imaginary part ω ≥ 0 (rad/s).
+    pub imag: f64,
+    /// Relative amplitude in the response, the largest root 1 (–).
+    pub amplitude: f64,
+}
+
+/// How the analysis of one speed ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointStatus {
+    /// The roots were identified from the full response.
+    Identified,
+    /// The response ran away (or its time marching failed) before the end; the roots are
+    /// those of the part computed, when long enough. The reason.
+    Truncated(String),
+    /// No static equilibrium was found (a divergence candidate); no roots. The reason.
+    NoEquilibrium(String),
+    /// The identification failed; no roots. The reason.
+    NotIdentified(String),
+}
+
+/// The roots at one speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedPoint {
+    /// Air speed U (m/s).
+    pub speed_mps: f64,
+    /// How the analysis ended.
+    pub status: PointStatus,
+    /// Significant roots, by increasing frequency (at most `modes`).
+    pub roots: Vec<FlutterRoot>,
+    /// Vertical displacement of the starboard tip at equilibrium, in A (m).
+    pub tip_deflection_m: f64,
+    /// Lift at equilibrium (N).
+    pub lift_n: f64,
+    /// Whether the point was added by the bisection (not a sweep speed).
+    pub refinement: bool,
+}
+
+impl SpeedPoint {
+    /// The critical root: the least damped oscillatory root (`None` without roots).
+    pub fn critical(&self) -> Option<&FlutterRoot> {
+        self.roots.iter().filter(|r| r.imag > 0.0).min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio))
+    }
+
+    /// A growing real root (σ > 0).
+    pub fn growing_real_root(&self) -> Option<&FlutterRoot> {
+        self.roots.iter().find(|r| r.imag == 0.0 && r.real > 0.0)
+    }
+
+    fn unstable(&self) -> Option<bool> {
+        self.critical().map(|r| r.damping_ratio < 0.0)
+    }
+}
+
+/// How the whole analysis ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FlutterStatus {
+    /// A flutter crossing was found (and refined, if asked).
+    Flutter,
+    /// All speeds were analysed and no root crossed zero damping.
+    NoFlutterInRange,
+    /// Some speeds could not be analysed, and no crossing was found among the others.
+    Incomplete(String),
+}
+
+/// Result of [`flutter_analysis`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlutterSolution {
+    /// How it ended.
+    pub status: FlutterStatus,
+    /// The speeds analysed (sweep and bisection), by increasing speed.
+    pub points: Vec<SpeedPoint>,
+    /// Flutter speed (m/s): the zero crossing of the critical damping ratio.
+    pub flutter_speed_mps: Option<f64>,
+    /// Flutter frequency (Hz) at the crossing.
+    pub flutter_freq_hz: Option<f64>,
+    /// Lowest speed with a growing real root or without static equilibrium (m/s).
+    pub divergence_speed_mps: Option<f64>,
+}
+
+/// The symmetric model of a cantilever semi-wing with a wall: the full span of `wing`
+/// (hinged support, `elements` over the full span), mid-span node clamped and the body
+/// frame held, so that the lattice is symmetric and has no root tip vortex.
+pub fn symmetric_flutter_model(
+    wing: &WingDefinition,
+    gravity: bool,
+    chordwise_panels: usize,
+) -> Result<AeroelasticModel, AeroelasticError> {
+    let full = WingDefinition { support: Support::Hinge, ..wing.clone() };
+    let mut model = AeroelasticModel::new(&full, gravity, false, chordwise_panels, None)?;
+    model.beam.body = BodyDofs::Fixed;
+    Ok(model)
+}
+
+/// Everything [`analyse_speed`] needs besides the speed.
+#[derive(Debug, Clone, Copy)]
+pub struct FlutterProblem<'a> {
+    /// The coupled model (see [`symmetric_flutter_model`]).
+    pub model: &'a AeroelasticModel,
+    /// Air density ρ (kg/m³).
+    pub density_kg_m3: f64,
+    /// Fixed pitch attitude (rad).
+    pub pitch_rad: f64,
+    /// UVLM settings (the density and wake lengths are set here).
+    pub uvlm: &'a UvlmSettings,
+    /// Static coupling settings.
+    pub statics: &'a StaticCouplingSettings,
+    /// Dynamic coupling settings (Newmark damping and FSI tolerance overridden).
+    pub dynamic: &'a DynamicCouplingSettings,
+    /// The flutter settings.
+    pub settings: &'a FlutterSettings,
+}
+
+/// Analyse one speed from the static guess `initial`; returns the point and its
+/// equilibrium (a guess for the next speed).
+pub fn analyse_speed(
+    problem: &FlutterProblem<'_>,
+    speed_mps: f64,
+    initial: Option<&BeamState>,
+) -> Result<(SpeedPoint, Option<BeamState>), AeroelasticError> {
+    let (model, settings) = (problem.model, problem.settings);
+    let flight =
+        FlightCondition { speed_mps, density_kg_m3: problem.density_kg_m3, pitch_rad: problem.pitch_rad };
+    let chord = model.wing.chord_m;
+    let dt = chord / (model.lattice.m as f64 * speed_mps);
+    let rows = wake_rows(settings.wake_chords, chord, speed_mps, dt);
+    let uvlm = UvlmSettings {
+        rho_kg_m3: problem.density_kg_m3,
+        free_wake: false,
+        steady_wake_length_m: Some(rows as f64 * speed_mps * dt),
+        ..*problem.uvlm
+    };
+    let mut point = SpeedPoint {
+        speed_mps,
+        status: PointStatus::Identified,
+        roots: vec![],
+        tip_deflection_m: f64::NAN,
+        lift_n: f64::NAN,
+        refinement: false,
+    };
+    let equilibrium = solve_static_aeroelastic(model, &flight, &uvlm, problem.statics, initial)?;
+    if equilibrium.status != SolveStatus::Converged {
+        point.status = PointStatus::NoEquilibrium(format!(
+            "{:?}{}",
+            equilibrium.status,
+            equilibrium.message.map(|m| format!(": {m}")).unwrap_or_default()
+        ));
+        return Ok((point, None));
+    }
+    let tip = model.wing.tip_node();
+    let root = model.wing.root_node();
+    point.tip_deflection_m = equilibrium.state.position(tip).z - equilibrium.state.position(root).z;
+    point.lift_n = equilibrium.lift_n;
+    let excitation = initial_velocities(model, &equilibrium.state, settings)?;
+
+    let dynamic = DynamicCouplingSettings {
+        tolerance: settings.fsi_tolerance,
+        newmark: crate::beam::NewmarkSettings {
+            damping: settings.newmark_damping,
+            ..problem.dynamic.newmark.clone()
+        },
+        ..problem.dynamic.clone()
+    };
+    let mut sim = AeroelasticSimulation::new(model, &equilibrium.state, flight, uvlm, dynamic, dt, rows)?;
+    sim.beam.qd.copy_from_slice(&excitation);
+    let probes = output_probes(model);
+    let q0 = sim.beam.q.clone();
+    let steps = (settings.duration_s / dt).round() as usize;
+    let skip = (settings.skip_s / dt).round() as usize;
+    let mut signals = vec![Vec::with_capacity(steps); probes.len()];
+    for n in 1..=steps {
+        match sim.step(&NoInput)? {
+            StepStatus::Converged => {}
+            StepStatus::Diverged(why) => {
+                point.status = PointStatus::Truncated(why);
+                break;
+            }
+        }
+        if n > skip {
+            for (s, &dof) in signals.iter_mut().zip(&probes) {
+                s.push(sim.beam.q[dof] - q0[dof]);
+            }
+        }
+    }
+    let samples = signals[0].len();
+    if samples < 3 * settings.model_order.max(8) {
+        let why = format!("{samples} samples are too few for model order {}", settings.model_order);
+        point.status = match point.status {
+            PointStatus::Truncated(t) => PointStatus::Truncated(format!("{t}; {why}")),
+            _ => PointStatus::NotIdentified(why),
+        };
+        return Ok((point, Some(equilibrium.state)));
+    }
+    match stable_roots(&signals, dt, settings.model_order) {
+        Ok(found) => point.roots = significant_roots(&found, settings),
+        Err(e) => point.status = PointStatus::NotIdentified(e.to_string()),
+    }
+    Ok((point, Some(equilibrium.state)))
+}
+
+/// The roots of the matrix pencil of order `order` that it also finds at order
+/// `order − 4` (frequency within 2 %, damping ratio within 0.01; real roots: real part within
+/// 10 %): a two-order stabilisation diagram, which drops the spurious roots that fit
+/// numerical noise and nonlinear content and move with the order.
+fn stable_roots(signals: &[Vec<f64>], dt: f64, order: usize) -> Result<Vec<IdentifiedRoot>, String> {
+    let at = |m: usize| {
+        let pencil = PencilSettings { max_order: m, ..PencilSettings::default() };
+        matrix_pencil(signals, dt, &pencil).map_err(|e| e.to_string())
+    };
+    let high = at(order)?;
+    if order < 6 {
+        return Ok(high);
+    }
+    let low = at(order - 4)?;
+    Ok(high
+        .into_iter()
+        .filter(|r| {
+            low.iter().any(|l| {
+                if r.imag > 0.0 && l.imag > 0.0 {
+                    (l.freq_hz - r.freq_hz).abs() <= 0.02 * r.freq_hz
+                        && (l.damping_ratio - r.damping_ratio).abs() <= 0.01
+                } else {
+                    r.imag == 0.0 && l.imag == 0.0 && (l.real - r.real).abs() <= 0.1 * r.real.abs()
+                }
+            })
+        })
+        .collect())
+}
+
+/// Keep the roots above the amplitude threshold, the `modes` largest, by frequency.
+fn significant_roots(found: &[IdentifiedRoot], settings: &FlutterSettings) -> Vec<FlutterRoot> {
+    let largest = found.iter().map(|r| r.amplitude).fold(0.0_f64, f64::max);
+    let mut kept: Vec<FlutterRoot> = found
+        .iter()
+        .filter(|r| r.amplitude >= settings.min_amplitude * largest && r.amplitude > 0.0)
+        .take(settings.modes)
+        .map(|r| {
+            let oscillatory = r.freq_hz >= settings.min_frequency_hz;
+            let (imag, freq) = if oscillatory { (r.imag, r.freq_hz) } else { (0.0, 0.0) };
+            let magnitude = r.real.hypot(imag);
+            FlutterRoot {
+                mode: 0,
+                freq_hz: freq,
+                damping_ratio: if magnitude > 0.0 { -r.real / magnitude } else { 0.0 },
+                real: r.real,
+                imag,
+                amplitude: r.amplitude / largest,
+            }
+        })
+        .collect();
+    kept.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    kept.iter_mut().enumerate().for_each(|(i, r)| r.mode = i);
+    kept
+}
+
+/// Indices into `q` of the identification outputs: heave and twist of the starboard tip
+/// and of the mid-semi-span node, and the tip's in-plane (chordwise) displacement.
+fn output_probes(model: &AeroelasticModel) -> Vec<usize> {
+    let (root, tip) = (model.wing.root_node(), model.wing.tip_node());
+    let mid = (root + tip) / 2;
+    vec![6 * tip + 2, 6 * tip + 3, 6 * mid + 2, 6 * mid + 3, 6 * tip + 1]
+}
+
+/// Initial velocities: the sum of the lowest `excited_modes` structural mode shapes about
+/// `state` (symmetrised over the two halves of a full-span wing, duplicates dropped), each
+/// scaled to `excitation` at its largest component.
+pub fn initial_velocities(
+    model: &AeroelasticModel,
+    state: &BeamState,
+    settings: &FlutterSettings,
+) -> Result<Vec<f64>, AeroelasticError> {
+    let full_span = model.wing.support == Support::Hinge;
+    let wanted = settings.excited_modes;
+    let modal = solve_modal(&model.beam, state, if full_span { 2 * wanted + 2 } else { wanted })?;
+    let mut velocity = vec![0.0; state.qd.len()];
+    let mut taken: Vec<f64> = vec![];
+    for mode in &modal.modes {
+        if taken.len() == wanted {
+            break;
+        }
+        if taken.iter().any(|f| (f - mode.frequency_hz).abs() <= 1e-6 * f.abs().max(1e-9)) {
+            continue;
+        }
+        let shape =
+            if full_span { symmetrise(&mode.shape, model.wing.root_node()) } else { mode.shape.clone() };
+        let peak = shape.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+        if !(peak > 1e-6) {
+            continue; // antisymmetric
+        }
+        taken.push(mode.frequency_hz);
+        velocity.iter_mut().zip(&shape).for_each(|(v, s)| *v += settings.excitation * s / peak);
+    }
+    Ok(velocity)
+}
+
+/// The symmetric part of a full-span nodal field about the mid-span node `root`: the
+/// mirror in x of `[R; ψ]` is `[−x, y, z; ψx, −ψy, −ψz]` (ψ a pseudo-vector). The half
+/// with the larger norm is mirrored onto the other, so that a mode of one half of a
+/// clamped full span (degenerate pairs) gives its symmetric counterpart.
+fn symmetrise(shape: &[f64], root: usize) -> Vec<f64> {
+    let nodes = shape.len() / 6;
+    let sign = [-1.0, 1.0, 1.0, 1.0, -1.0, -1.0];
+    let norm = |range: std::ops::Range<usize>| {
+        range.map(|i| shape[6 * i..6 * i + 6].iter().map(|x| x * x).sum::<f64>()).sum::<f64>()
+    };
+    let starboard = norm(root + 1..nodes) >= norm(0..root);
+    let mut out = shape.to_vec();
+    for k in 1..=root.min(nodes - 1 - root) {
+        let (from, to) = if starboard { (root + k, root - k) } else { (root - k, root + k) };
+        for c in 0..6 {
+            out[6 * to + c] = sign[c] * shape[6 * from + c];
+        }
+    }
+    for c in [0, 4, 5] {
+        out[6 * root + c] = 0.0;
+    }
+    out
+}
+
+/// Sweep the speeds of `problem.settings`, bracket the first zero crossing of the critical
+/// damping ratio and refine it by bisection; `observer` sees each point as it is computed.
+pub fn flutter_analysis(
+    problem: &FlutterProblem<'_>,
+    observer: &mut dyn FnMut(&SpeedPoint),
+) -> Result<FlutterSolution, AeroelasticError> {
+    let settings = problem.settings;
+    settings.validate().map_err(AeroelasticError::InvalidSettings)?;
+    let mut points: Vec<SpeedPoint> = vec![];
+    let mut states: Vec<Option<BeamState>> = vec![];
+    let mut guess: Option<BeamState> = None;
+    for u in settings.speeds() {
+        let (point, state) = analyse_speed(problem, u, guess.as_ref())?;
+        observer(&point);
+        if state.is_some() {
+            guess = state.clone();
+        }
+        points.push(point);
+        states.push(state);
+    }
+    let divergence_speed_mps = points
+        .iter()
+        .find(|p| matches!(p.status, PointStatus::NoEquilibrium(_)) || p.growing_real_root().is_some())
+        .map(|p| p.speed_mps);
+    // First bracket: a stable point followed by an unstable one.
+    let bracket = (1..points.len())
+        .find(|&i| points[i - 1].unstable() == Some(false) && points[i].unstable() == Some(true));
+    let Some(i) = bracket else {
+        let failed = points.iter().filter(|p| p.unstable().is_none()).count();
+        let status = if failed > 0 {
+            FlutterStatus::Incomplete(format!("{failed} speeds without an identified oscillatory root"))
+        } else if points.first().and_then(SpeedPoint::unstable) == Some(true) {
+            FlutterStatus::Incomplete("unstable already at the lowest speed".into())
+        } else {
+            FlutterStatus::NoFlutterInRange
+        };
+        return Ok(FlutterSolution {
+            status,
+            points,
+            flutter_speed_mps: None,
+            flutter_freq_hz: None,
+            divergence_speed_mps,
+        });
+    };
+    let (mut lo, mut hi) = (points[i - 1].clone(), points[i].clone());
+    let mut lo_state = states[i - 1].clone();
+    let mut refined = vec![];
+    while settings.refine_tolerance_mps > 0.0 && hi.speed_mps - lo.speed_mps > settings.refine_tolerance_mps {
+        let mid = 0.5 * (lo.speed_mps + hi.speed_mps);
+        let (mut point, state) = analyse_speed(problem, mid, lo_state.as_ref())?;
+        point.refinement = true;
+        observer(&point);
+        refined.push(point.clone());
+        match point.unstable() {
+            Some(true) => hi = point,
+            Some(false) => {
+                lo = point;
+                lo_state = state;
+            }
+            None => break,
+        }
+    }
+    let (speed, freq) = crossing(&lo, &hi);
+    points.extend(refined);
+    points.sort_by(|a, b| a.speed_mps.total_cmp(&b.speed_mps));
+    Ok(FlutterSolution {
+        status: FlutterStatus::Flutter,
+        points,
+        flutter_speed_mps: Some(speed),
+        flutter_freq_hz: Some(freq),
+        divergence_speed_mps,
+    })
+}
+
+/// Linear interpolation of the critical root between a stable and an unstable point: the
+/// unstable point's critical root, and at the stable point the root nearest to it in
+/// frequency.
+fn crossing(lo: &SpeedPoint, hi: &SpeedPoint) -> (f64, f64) {
+    let Some(h) = hi.critical() else { return (hi.speed_mps, f64::NAN) };
+    let l = lo
+        .roots
+        .iter()
+        .filter(|r| r.imag > 0.0)
+        .min_by(|a, b| (a.freq_hz - h.freq_hz).abs().total_cmp(&(b.freq_hz - h.freq_hz).abs()));
+    let Some(l) = l else { return (hi.speed_mps, h.freq_hz) };
+    let (z0, z1) = (l.damping_ratio, h.damping_ratio);
+    let w = if z0 > z1 { (z0 / (z0 - z1)).clamp(0.0, 1.0) } else { 1.0 };
+    (lo.speed_mps + w * (hi.speed_mps - lo.speed_mps), l.freq_hz + w * (h.freq_hz - l.freq_hz))
+}

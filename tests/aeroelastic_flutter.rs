@@ -1,0 +1,114 @@
+//! Flutter by time-domain identification (issue 5): the matrix pencil on synthetic signals
+//! of known roots, and the σ = 1 HALE wing at 4° pitch on a coarse mesh.
+
+use flexwing::aeroelastic::{
+    DynamicCouplingSettings, FlutterProblem, FlutterSettings, FlutterStatus, PencilSettings, PointStatus,
+    StaticCouplingSettings, analyse_speed, damped_cosine, flutter_analysis, matrix_pencil,
+    symmetric_flutter_model,
+};
+use flexwing::uvlm::UvlmSettings;
+use flexwing::wing::{Support, WingDefinition};
+
+/// One damped cosine, noise free: frequency and damping ratio recovered to 1e-8 relative
+/// and 1e-9 absolute (exact in exact arithmetic).
+#[test]
+fn pencil_recovers_one_damped_mode() {
+    let (fn_hz, zeta, dt) = (3.27, 0.0123, 0.01);
+    let y = damped_cosine(fn_hz, zeta, 0.3, dt, 300);
+    let roots = matrix_pencil(&[y], dt, &PencilSettings::default()).unwrap();
+    assert_eq!(roots.len(), 1, "{roots:?}");
+    let r = roots[0];
+    let fd = fn_hz * (1.0 - zeta * zeta).sqrt();
+    println!("f {} (exact {fd}), ζ {} (exact {zeta})", r.freq_hz, r.damping_ratio);
+    assert!((r.freq_hz - fd).abs() / fd < 1e-8);
+    assert!((r.damping_ratio - zeta).abs() < 1e-9);
+}
+
+/// A growing mode (ζ < 0): the sign of the damping ratio is right.
+#[test]
+fn pencil_recovers_a_growing_mode() {
+    let (fn_hz, zeta, dt) = (2.0, -0.02, 0.02);
+    let y = damped_cosine(fn_hz, zeta, -1.0, dt, 200);
+    let roots = matrix_pencil(&[y], dt, &PencilSettings::default()).unwrap();
+    assert_eq!(roots.len(), 1);
+    assert!((roots[0].damping_ratio - zeta).abs() < 1e-9, "{roots:?}");
+    assert!(roots[0].real > 0.0);
+}
+
+/// Three modes and a decaying real root seen by two outputs with different residues (one
+/// output misses the third mode): every root recovered, ζ to 1e-6, f to 1e-7 relative.
+#[test]
+fn pencil_recovers_several_modes_from_several_outputs() {
+    let dt = 0.0125;
+    let n = 400;
+    let modes = [(0.45, 0.30, 1.0), (2.2, 0.10, 0.5), (3.3, -0.004, 0.2)];
+    let real_root = -0.8_f64; // 1/s
+    let output = |weights: [f64; 3], phase: f64, real_weight: f64| -> Vec<f64> {
+        let mut y = vec![0.0; n];
+        for (k, (f, z, a)) in modes.iter().enumerate() {
+            for (t, v) in damped_cosine(*f, *z, phase * (k + 1) as f64, dt, n).iter().enumerate() {
+                y[t] += weights[k] * a * v;
+            }
+        }
+        for (t, v) in y.iter_mut().enumerate() {
+            *v += real_weight * (real_root * t as f64 * dt).exp();
+        }
+        y
+    };
+    let y1 = output([1.0, 1.0, 1.0], 0.2, 0.3);
+    let y2 = output([0.5, -2.0, 0.0], 1.1, -0.1);
+    let roots = matrix_pencil(&[y1, y2], dt, &PencilSettings::default()).unwrap();
+    println!("{roots:#?}");
+    assert_eq!(roots.len(), 4);
+    for (f, z, _) in modes {
+        let fd = f * (1.0 - z * z as f64).sqrt();
+        let r =
+            roots.iter().min_by(|a, b| (a.freq_hz - fd).abs().total_cmp(&(b.freq_hz - fd).abs())).unwrap();
+        assert!((r.freq_hz - fd).abs() / fd < 1e-7, "{f} Hz: {r:?}");
+        assert!((r.damping_ratio - z).abs() < 1e-6, "{f} Hz: {r:?}");
+    }
+    let real = roots.iter().find(|r| r.imag == 0.0).unwrap();
+    assert!((real.real - real_root).abs() < 1e-6, "{real:?}");
+}
+
+/// With 1 % white-ish noise (a deterministic pseudo-random sequence), the order truncated
+/// to the two poles: ζ within 0.002 and f within 0.1 % of the exact values.
+#[test]
+fn pencil_tolerates_noise() {
+    let (fn_hz, zeta, dt, n) = (3.27, 0.02, 0.01, 400);
+    let mut seed = 12345_u64;
+    let mut noise = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * 0.01 * 3f64.sqrt()
+    };
+    let y: Vec<f64> = damped_cosine(fn_hz, zeta, 0.0, dt, n).iter().map(|v| v + noise()).collect();
+    let settings = PencilSettings { max_order: 2, ..PencilSettings::default() };
+    let roots = matrix_pencil(&[y], dt, &settings).unwrap();
+    let r = roots[0];
+    println!("{r:?}");
+    assert!((r.damping_ratio - zeta).abs() < 2e-3);
+    assert!((r.freq_hz - fn_hz * (1.0 - zeta * zeta).sqrt()).abs() / fn_hz < 1e-3);
+}
+
+/// Bad inputs are errors, not panics.
+#[test]
+fn pencil_rejects_bad_data() {
+    let s = PencilSettings::default();
+    assert!(matrix_pencil(&[], 0.01, &s).is_err());
+    assert!(matrix_pencil(&[vec![1.0, 2.0]], 0.01, &s).is_err());
+    assert!(matrix_pencil(&[vec![0.0; 100]], 0.01, &s).is_err());
+    assert!(matrix_pencil(&[vec![1.0; 100], vec![1.0; 99]], 0.01, &s).is_err());
+    assert!(matrix_pencil(&[vec![1.0; 100]], -1.0, &s).is_err());
+}
+
+#[test]
+fn settings_validate_and_reject_unknown_fields() {
+    assert!(FlutterSettings::default().validate().is_ok());
+    let bad = FlutterSettings { speed_end_mps: 5.0, ..FlutterSettings::default() };
+    assert!(bad.validate().is_err());
+    let yaml = "speed_start_mps: 15\nspeed_end_mps: 25\nspeed_steps: 11\nmodes: 8\n";
+    let s: FlutterSettings = serde_yaml::from_str(yaml).unwrap();
+    assert_eq!(s.speeds().len(), 11);
+    assert!((s.speeds()[10] - 25.0).abs() < 1e-12);
+    assert!(serde_yaml::from_str::<FlutterSettings>("speed_min: 3\n").is_err());
+}
