@@ -112,3 +112,87 @@ fn settings_validate_and_reject_unknown_fields() {
     assert!((s.speeds()[10] - 25.0).abs() < 1e-12);
     assert!(serde_yaml::from_str::<FlutterSettings>("speed_min: 3\n").is_err());
 }
+
+/// The coarse σ = 1 case: 8 quadratic elements per semi-span (the symmetric full-span
+/// model, 16 elements), 4 chordwise panels, wake 30 chords, 4° pitch, 20 km; speeds 16, 18
+/// and 20 m/s, bisection to 0.5 m/s.
+///
+/// The coarse mesh is not the paper's (16 elements per semi-span): the bands below are this
+/// mesh's own values (measured 19.17 m/s, 4.26 Hz when written) with ±3 % for the speed and
+/// ±5 % for the frequency; the paper-resolution numbers come from
+/// `cargo run --release --example flutter_paper`. Physics checked: the critical (torsion-
+/// dominated) root is damped at 16 m/s, its damping ratio falls with speed and is negative
+/// at 20 m/s; no divergence in the range.
+#[test]
+fn coarse_sigma_one_wing_flutters_near_19_mps() {
+    let rho = flexwing::atmosphere::standard_atmosphere(20_000.0).unwrap().density_kg_m3;
+    let wing = WingDefinition::hale(1.0, 1.0, Support::Hinge, 16);
+    let model = symmetric_flutter_model(&wing, true, 4).unwrap();
+    let settings = FlutterSettings {
+        speed_start_mps: 16.0,
+        speed_end_mps: 20.0,
+        speed_steps: 3,
+        refine_tolerance_mps: 0.5,
+        ..FlutterSettings::default()
+    };
+    let problem = FlutterProblem {
+        model: &model,
+        density_kg_m3: rho,
+        pitch_rad: 4f64.to_radians(),
+        uvlm: &UvlmSettings::default(),
+        statics: &StaticCouplingSettings::default(),
+        dynamic: &DynamicCouplingSettings::default(),
+        settings: &settings,
+    };
+    let solution = flutter_analysis(&problem, &mut |p| {
+        let c = p.critical();
+        println!(
+            "U {:.3} m/s tip {:.3} m: critical {:?} ({:?})",
+            p.speed_mps,
+            p.tip_deflection_m,
+            c.map(|r| (r.freq_hz, r.damping_ratio)),
+            p.status
+        );
+    })
+    .unwrap();
+    println!(
+        "flutter {:?} m/s, {:?} Hz, divergence {:?}",
+        solution.flutter_speed_mps, solution.flutter_freq_hz, solution.divergence_speed_mps
+    );
+    assert_eq!(solution.status, FlutterStatus::Flutter);
+    assert!(solution.points.iter().all(|p| p.status == PointStatus::Identified));
+    let sweep: Vec<_> = solution.points.iter().filter(|p| !p.refinement).collect();
+    let zeta: Vec<f64> = sweep.iter().map(|p| p.critical().unwrap().damping_ratio).collect();
+    assert!(zeta[0] > 0.0 && zeta[2] < 0.0, "{zeta:?}");
+    let u = solution.flutter_speed_mps.unwrap();
+    let f = solution.flutter_freq_hz.unwrap();
+    assert!((u - 19.17).abs() / 19.17 < 0.03, "flutter speed {u}");
+    assert!((f - 4.26).abs() / 4.26 < 0.05, "flutter frequency {f}");
+    assert_eq!(solution.divergence_speed_mps, None);
+}
+
+/// One speed well below flutter: every identified oscillatory root is damped, and the
+/// equilibrium deflects downwards (lift below the weight of 235 N at 14 m/s, 4°).
+#[test]
+fn coarse_wing_is_stable_at_low_speed() {
+    let rho = flexwing::atmosphere::standard_atmosphere(20_000.0).unwrap().density_kg_m3;
+    let wing = WingDefinition::hale(1.0, 1.0, Support::Hinge, 16);
+    let model = symmetric_flutter_model(&wing, true, 4).unwrap();
+    let settings = FlutterSettings::default();
+    let problem = FlutterProblem {
+        model: &model,
+        density_kg_m3: rho,
+        pitch_rad: 4f64.to_radians(),
+        uvlm: &UvlmSettings::default(),
+        statics: &StaticCouplingSettings::default(),
+        dynamic: &DynamicCouplingSettings::default(),
+        settings: &settings,
+    };
+    let (point, state) = analyse_speed(&problem, 14.0, None).unwrap();
+    println!("{point:#?}");
+    assert!(state.is_some());
+    assert_eq!(point.status, PointStatus::Identified);
+    assert!(point.lift_n < 235.0 && point.tip_deflection_m < 0.0);
+    assert!(point.roots.iter().filter(|r| r.imag > 0.0).count() >= 2);
+    assert!(point.roots.iter().all(|r| r.damping_ratio > 0.0), "{:?}", point.roots);
+}
