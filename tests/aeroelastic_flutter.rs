@@ -4,7 +4,7 @@
 use flexwing::aeroelastic::{
     DynamicCouplingSettings, FlutterProblem, FlutterSettings, FlutterStatus, PencilSettings, PointStatus,
     StaticCouplingSettings, analyse_speed, damped_cosine, flutter_analysis, matrix_pencil,
-    symmetric_flutter_model,
+    newmark_damping_ratio, symmetric_flutter_model,
 };
 use flexwing::uvlm::UvlmSettings;
 use flexwing::wing::{Support, WingDefinition};
@@ -118,13 +118,14 @@ fn settings_validate_and_reject_unknown_fields() {
 /// and 20 m/s, bisection to 0.5 m/s.
 ///
 /// The coarse mesh is not the paper's (16 elements per semi-span): the bands below are this
-/// mesh's own values (measured 19.17 m/s, 4.26 Hz when written) with ±3 % for the speed and
+/// mesh's own values (measured 18.05 m/s, 4.44 Hz when written, with the Newmark damping
+/// subtracted; 19.17 m/s, 4.26 Hz without) with ±3 % for the speed and
 /// ±5 % for the frequency; the paper-resolution numbers come from
 /// `cargo run --release --example flutter_paper`. Physics checked: the critical (torsion-
 /// dominated) root is damped at 16 m/s, its damping ratio falls with speed and is negative
 /// at 20 m/s; no divergence in the range.
 #[test]
-fn coarse_sigma_one_wing_flutters_near_19_mps() {
+fn coarse_sigma_one_wing_flutters_near_18_mps() {
     let rho = flexwing::atmosphere::standard_atmosphere(20_000.0).unwrap().density_kg_m3;
     let wing = WingDefinition::hale(1.0, 1.0, Support::Hinge, 16);
     let model = symmetric_flutter_model(&wing, true, 4).unwrap();
@@ -166,13 +167,15 @@ fn coarse_sigma_one_wing_flutters_near_19_mps() {
     assert!(zeta[0] > 0.0 && zeta[2] < 0.0, "{zeta:?}");
     let u = solution.flutter_speed_mps.unwrap();
     let f = solution.flutter_freq_hz.unwrap();
-    assert!((u - 19.17).abs() / 19.17 < 0.03, "flutter speed {u}");
-    assert!((f - 4.26).abs() / 4.26 < 0.05, "flutter frequency {f}");
+    assert!((u - 18.05).abs() / 18.05 < 0.03, "flutter speed {u}");
+    assert!((f - 4.44).abs() / 4.44 < 0.05, "flutter frequency {f}");
     assert_eq!(solution.divergence_speed_mps, None);
 }
 
-/// One speed well below flutter: every identified oscillatory root is damped, and the
-/// equilibrium deflects downwards (lift below the weight of 235 N at 14 m/s, 4°).
+/// One speed below flutter: no identified root grows beyond the identification noise
+/// (ζ > −5e-4; the torsion-dominated root is neutral within 1e-4 from 14 to 18 m/s once the
+/// Newmark damping is subtracted), and the equilibrium deflects downwards (lift below the
+/// weight of 235 N at 14 m/s, 4°).
 #[test]
 fn coarse_wing_is_stable_at_low_speed() {
     let rho = flexwing::atmosphere::standard_atmosphere(20_000.0).unwrap().density_kg_m3;
@@ -194,5 +197,34 @@ fn coarse_wing_is_stable_at_low_speed() {
     assert_eq!(point.status, PointStatus::Identified);
     assert!(point.lift_n < 235.0 && point.tip_deflection_m < 0.0);
     assert!(point.roots.iter().filter(|r| r.imag > 0.0).count() >= 2);
-    assert!(point.roots.iter().all(|r| r.damping_ratio > 0.0), "{:?}", point.roots);
+    assert!(point.roots.iter().all(|r| r.damping_ratio > -5e-4), "{:?}", point.roots);
+}
+
+/// The Newmark correction: an undamped oscillator integrated by the damped Newmark rule
+/// (d = 0.01, ω Δt = 0.35) decays at exactly the algorithmic damping ratio; the pencil
+/// identifies it, and subtracting `newmark_damping_ratio` leaves |ζ| < 1e-9. For small
+/// ω Δt it is ≈ d ω Δt / 2.
+#[test]
+fn newmark_damping_ratio_matches_an_integrated_oscillator() {
+    let (omega, dt, d) = (27.0_f64, 0.013_f64, 0.01_f64);
+    let gamma = 0.5 + d;
+    let beta = 0.25 * (gamma + 0.5).powi(2);
+    let (mut x, mut v, mut a) = (1.0_f64, 0.0_f64, -omega * omega);
+    let mut y = vec![x];
+    for _ in 0..300 {
+        let xp = x + dt * v + dt * dt * (0.5 - beta) * a;
+        let vp = v + dt * (1.0 - gamma) * a;
+        let xn = xp / (1.0 + beta * dt * dt * omega * omega);
+        let an = -omega * omega * xn;
+        v = vp + gamma * dt * an;
+        x = xn;
+        a = an;
+        y.push(x);
+    }
+    let roots = matrix_pencil(&[y], dt, &PencilSettings::default()).unwrap();
+    let zeta = newmark_damping_ratio(gamma, beta, omega, dt);
+    println!("identified {:?}, predicted ζ {zeta}", roots[0]);
+    assert!((roots[0].damping_ratio - zeta).abs() < 1e-9);
+    assert!((zeta - d * omega * dt / 2.0).abs() < 0.1 * zeta);
+    assert!(newmark_damping_ratio(0.5, 0.25, omega, dt).abs() < 1e-12);
 }

@@ -77,6 +77,10 @@ pub struct FlutterSettings {
     /// coarse time steps; d adds a damping ratio of about d ω Δt / 2 to a mode of angular
     /// frequency ω (0.001 to 0.002 at the paper's flutter point for the default). Default 0.01.
     pub newmark_damping: f64,
+    /// Subtract from each identified damping ratio the algorithmic damping ratio that the
+    /// Newmark rule gives an undamped oscillator of the root's frequency at this time step
+    /// ([`newmark_damping_ratio`]), so that ζ is the aeroelastic one. Default true.
+    pub correct_numerical_damping: bool,
     /// FSI tolerance of the responses (overrides the dynamic settings; the perturbation
     /// loads are small, so it must be tight). Default 1e-7.
     pub fsi_tolerance: f64,
@@ -99,6 +103,7 @@ impl Default for FlutterSettings {
             min_amplitude: 0.02,
             min_frequency_hz: 0.05,
             newmark_damping: 0.01,
+            correct_numerical_damping: true,
             fsi_tolerance: 1e-7,
         }
     }
@@ -370,7 +375,18 @@ pub fn analyse_speed(
         return Ok((point, Some(equilibrium.state)));
     }
     match stable_roots(&signals, dt, settings.model_order) {
-        Ok(found) => point.roots = significant_roots(&found, settings),
+        Ok(found) => {
+            point.roots = significant_roots(&found, settings);
+            if settings.correct_numerical_damping {
+                let newmark =
+                    crate::beam::NewmarkSettings { damping: settings.newmark_damping, ..Default::default() };
+                for r in point.roots.iter_mut().filter(|r| r.imag > 0.0) {
+                    let z = newmark_damping_ratio(newmark.gamma(), newmark.beta(), r.imag, dt);
+                    r.damping_ratio -= z;
+                    r.real = -r.damping_ratio * r.real.hypot(r.imag);
+                }
+            }
+        }
         Err(e) => point.status = PointStatus::NotIdentified(e.to_string()),
     }
     Ok((point, Some(equilibrium.state)))
@@ -403,6 +419,25 @@ fn stable_roots(signals: &[Vec<f64>], dt: f64, order: usize) -> Result<Vec<Ident
             })
         })
         .collect())
+}
+
+/// Algorithmic damping ratio of the Newmark rule (γ, β) for the undamped oscillator
+/// `ẍ + ω² x = 0` stepped by `dt`: from the eigenvalues λ of its amplification matrix,
+/// `s = ln λ / Δt`, `ζ = −Re s / |s|` (≈ (γ − ½) ω Δt / 2 for small ω Δt; 0 for γ = ½).
+pub fn newmark_damping_ratio(gamma: f64, beta: f64, omega: f64, dt: f64) -> f64 {
+    let w2 = omega * omega;
+    let o2 = w2 * dt * dt;
+    // x₊ = [(1 − (½ − β) Ω²) x + Δt v] / (1 + β Ω²); v₊ = v − Δt ω² [(1 − γ) x + γ x₊].
+    let (a11, a12) = ((1.0 - (0.5 - beta) * o2) / (1.0 + beta * o2), dt / (1.0 + beta * o2));
+    let (a21, a22) = (-dt * w2 * ((1.0 - gamma) + gamma * a11), 1.0 - dt * w2 * gamma * a12);
+    let (tr, det) = (a11 + a22, a11 * a22 - a12 * a21);
+    let disc = tr * tr / 4.0 - det;
+    if disc >= 0.0 {
+        return 0.0; // over-damped numerically: no oscillatory pair to correct
+    }
+    let lambda = nalgebra::Complex::new(tr / 2.0, (-disc).sqrt());
+    let s = lambda.ln() / dt;
+    -s.re / s.norm()
 }
 
 /// Keep the roots above the amplitude threshold, the `modes` largest, by frequency.

@@ -12,7 +12,7 @@ pub mod trim;
 pub use dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepRecord, StepStatus};
 pub use flutter::{
     FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution, FlutterStatus, PointStatus, SpeedPoint,
-    analyse_speed, flutter_analysis, symmetric_flutter_model,
+    analyse_speed, flutter_analysis, newmark_damping_ratio, symmetric_flutter_model,
 };
 pub use identification::{IdentifiedRoot, PencilSettings, damped_cosine, matrix_pencil};
 pub use model::{AeroelasticModel, AileronLayout, Side};
