@@ -2,7 +2,8 @@
 //! 16 quadratic elements per semi-span (the symmetric full-span model, 32 elements),
 //! 4 chordwise panels, wake 30 chords. Paper: 21.4 m/s, 3.27 Hz.
 //!
-//! `cargo run --release --example flutter_paper [elements_full_span panels start end steps]`
+//! `cargo run --release --example flutter_paper -- [elements_full_span panels start_mps end_mps
+//! steps refine_tolerance_mps duration_s]` (defaults 32 4 16 26 11 0.05 3)
 //! prints the V-g-f table, the flutter speed and frequency and the wall time.
 
 use std::time::Instant;
