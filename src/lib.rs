@@ -19,6 +19,7 @@ pub mod cli;
 pub mod lake;
 pub mod manoeuvre;
 pub mod math;
+pub mod optimal;
 pub mod study;
 pub mod uvlm;
 pub mod wing;

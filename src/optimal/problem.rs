@@ -1,0 +1,200 @@
+//! The nonlinear programme the SQP solves (paper eq. 6):
+//!
+//! ```text
+//! min f(x)  s.t.  h(x) = 0,  g(x) ≥ 0,  A_eq x = b_eq,  A_in x ≥ b_in,  l ≤ x ≤ u,
+//! ```
+//!
+//! with f, h, g from one evaluation (one simulation gives the cost and every constraint)
+//! and their gradients by finite differences in parallel (rayon) or analytically.
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+
+use super::settings::GradientMethod;
+
+/// Cost and constraints at one point.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Evaluation {
+    /// f(x).
+    pub cost: f64,
+    /// h(x), length m_eq, feasible when zero.
+    pub eq: Vec<f64>,
+    /// g(x), length m_in, feasible when ≥ 0.
+    pub ineq: Vec<f64>,
+}
+
+/// Gradients at one point: ∇f (length n) and the Jacobians of h (m_eq × n) and g (m_in × n).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gradients {
+    /// ∇f, length n.
+    pub cost: DVector<f64>,
+    /// ∂h/∂x, shape (m_eq, n).
+    pub eq: DMatrix<f64>,
+    /// ∂g/∂x, shape (m_in, n).
+    pub ineq: DMatrix<f64>,
+}
+
+/// Linear constraints with known coefficients (never differentiated numerically):
+/// A_eq x = b_eq and A_in x ≥ b_in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearConstraints {
+    /// Shape (m, n).
+    pub a_eq: DMatrix<f64>,
+    /// Length m.
+    pub b_eq: DVector<f64>,
+    /// Shape (k, n).
+    pub a_in: DMatrix<f64>,
+    /// Length k.
+    pub b_in: DVector<f64>,
+}
+
+impl LinearConstraints {
+    /// No linear constraints on n variables.
+    pub fn none(n: usize) -> Self {
+        Self {
+            a_eq: DMatrix::zeros(0, n),
+            b_eq: DVector::zeros(0),
+            a_in: DMatrix::zeros(0, n),
+            b_in: DVector::zeros(0),
+        }
+    }
+}
+
+/// A nonlinear programme. `Sync` so that finite differences run in parallel.
+pub trait Problem: Sync {
+    /// Number of design variables n.
+    fn n_variables(&self) -> usize;
+
+    /// Cost and nonlinear constraints at `x` (length n); an `Err` marks a failed evaluation
+    /// (e.g. a diverged simulation): the line search backs off, a failure at the start or in
+    /// a gradient ends the run with a status.
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
+
+    /// Analytic gradients at `x`, if available (`None`: finite differences).
+    fn gradients(&self, _x: &[f64]) -> Option<Gradients> {
+        None
+    }
+
+    /// Box bounds (lower, upper), each of length n; infinite entries mean no bound.
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n_variables();
+        (vec![f64::NEG_INFINITY; n], vec![f64::INFINITY; n])
+    }
+
+    /// Linear constraints (default none).
+    fn linear_constraints(&self) -> LinearConstraints {
+        LinearConstraints::none(self.n_variables())
+    }
+
+    /// Typical magnitude of each variable (> 0, length n): the SQP works in x / scale.
+    /// Default 1.
+    fn variable_scales(&self) -> Vec<f64> {
+        vec![1.0; self.n_variables()]
+    }
+}
+
+/// Evaluates a problem, caching results by the exact bits of x, and counts evaluations.
+pub(crate) struct Evaluator<'a, P: Problem + ?Sized> {
+    problem: &'a P,
+    cache: Mutex<HashMap<Vec<u64>, Result<Evaluation, String>>>,
+    count: AtomicUsize,
+}
+
+impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
+    pub(crate) fn new(problem: &'a P) -> Self {
+        Self { problem, cache: Mutex::new(HashMap::new()), count: AtomicUsize::new(0) }
+    }
+
+    /// Number of calls of `Problem::evaluate` so far (cache hits not counted).
+    pub(crate) fn count(&self) -> usize {
+        self.count.load(Ordering::Relaxed)
+    }
+
+    /// f, h, g at `x`, from the cache when this exact x was evaluated before.
+    pub(crate) fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        let key: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
+        if let Some(hit) = self.cache.lock().ok().and_then(|c| c.get(&key).cloned()) {
+            return hit;
+        }
+        self.count.fetch_add(1, Ordering::Relaxed);
+        let result = self.problem.evaluate(x).and_then(|e| {
+            let finite = e.cost.is_finite()
+                && e.eq.iter().all(|v| v.is_finite())
+                && e.ineq.iter().all(|v| v.is_finite());
+            if finite { Ok(e) } else { Err("non-finite cost or constraint".to_string()) }
+        });
+        if let Ok(mut c) = self.cache.lock() {
+            c.insert(key, result.clone());
+        }
+        result
+    }
+
+    /// Gradients at `x` (with `base` = the evaluation at x): analytic when the problem has
+    /// them, else finite differences with relative step `step` (h_i = step · max(1, |x_i|)
+    /// in the variables' own units, backwards when a forward step would leave the bounds),
+    /// evaluated in parallel over the variables.
+    pub(crate) fn gradients(
+        &self,
+        x: &[f64],
+        base: &Evaluation,
+        method: GradientMethod,
+        step: f64,
+        scales: &[f64],
+        upper: &[f64],
+    ) -> Result<Gradients, String> {
+        if let Some(g) = self.problem.gradients(x) {
+            return Ok(g);
+        }
+        let n = x.len();
+        let columns: Vec<Result<(f64, Vec<f64>, Vec<f64>), String>> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                let mut h = step * scales[i].max(x[i].abs());
+                let shifted = |d: f64| {
+                    let mut xp = x.to_vec();
+                    xp[i] += d;
+                    self.evaluate(&xp)
+                };
+                match method {
+                    GradientMethod::Forward => {
+                        if x[i] + h > upper[i] {
+                            h = -h;
+                        }
+                        let e = shifted(h)?;
+                        Ok(column(base, &e, 1.0, h))
+                    }
+                    GradientMethod::Central => {
+                        let ep = shifted(h)?;
+                        let em = shifted(-h)?;
+                        Ok(column(&em, &ep, 1.0, 2.0 * h))
+                    }
+                }
+            })
+            .collect();
+        let mut g = Gradients {
+            cost: DVector::zeros(n),
+            eq: DMatrix::zeros(base.eq.len(), n),
+            ineq: DMatrix::zeros(base.ineq.len(), n),
+        };
+        for (i, c) in columns.into_iter().enumerate() {
+            let (df, dh, dg) = c?;
+            if dh.len() != base.eq.len() || dg.len() != base.ineq.len() {
+                return Err("the number of constraints changed between evaluations".into());
+            }
+            g.cost[i] = df;
+            g.eq.column_mut(i).copy_from_slice(&dh);
+            g.ineq.column_mut(i).copy_from_slice(&dg);
+        }
+        Ok(g)
+    }
+}
+
+/// (e1 − e0) · scale / h for cost, h and g.
+fn column(e0: &Evaluation, e1: &Evaluation, scale: f64, h: f64) -> (f64, Vec<f64>, Vec<f64>) {
+    let d = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (y - x) * scale / h).collect();
+    ((e1.cost - e0.cost) * scale / h, d(&e0.eq, &e1.eq), d(&e0.ineq, &e1.ineq))
+}
