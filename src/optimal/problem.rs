@@ -134,8 +134,8 @@ impl<'a, P: Problem + ?Sized> Evaluator<'a, P> {
     }
 
     /// Gradients at `x` (with `base` = the evaluation at x): analytic when the problem has
-    /// them, else finite differences with relative step `step` (h_i = step · max(1, |x_i|)
-    /// in the variables' own units, backwards when a forward step would leave the bounds),
+    /// them, else finite differences with relative step `step` (h_i = step · max(s_i, |x_i|)
+    /// with s_i the variable scale, backwards when a forward step would leave the bounds),
     /// evaluated in parallel over the variables.
     pub(crate) fn gradients(
         &self,

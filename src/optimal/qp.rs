@@ -54,6 +54,7 @@ pub(crate) struct QpSolution {
     pub nu_upper: DVector<f64>,
     pub nu_lower: DVector<f64>,
     /// Whether the elastic form was needed (and δ).
+    #[allow(dead_code)]
     pub relaxed: Option<f64>,
 }
 
@@ -167,7 +168,16 @@ fn solve_form(data: &QpData<'_>, elastic: Option<f64>) -> Result<QpSolution, QpF
         .filter(|(m, _)| *m > 0)
         .map(|(m, zero)| if zero { ZeroConeT(m) } else { NonnegativeConeT(m) })
         .collect();
-    let settings = DefaultSettings::<f64> { verbose: false, max_iter: 200, ..DefaultSettings::default() };
+    // Tight tolerances: the step's active set (and so the limit point) must be accurate.
+    let settings = DefaultSettings::<f64> {
+        verbose: false,
+        max_iter: 200,
+        tol_gap_abs: 1e-12,
+        tol_gap_rel: 1e-12,
+        tol_feas: 1e-12,
+        tol_ktratio: 1e-10,
+        ..DefaultSettings::default()
+    };
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
         .map_err(|e| QpFailure(format!("Clarabel set-up: {e:?}")))?;
     solver.solve();
