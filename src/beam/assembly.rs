@@ -11,6 +11,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use num_dual::{Derivative, DualSVec64};
+use rayon::prelude::*;
 
 use super::BeamError;
 use super::element::{
@@ -171,6 +172,8 @@ pub struct Assembler {
     values: Vec<f64>,
     lu: BorderedBandedLu,
     solution: Vec<f64>,
+    /// One local system per element (workspace of the parallel element evaluation).
+    locals: Vec<LocalSystem>,
 }
 
 #[inline]
@@ -238,6 +241,7 @@ impl Assembler {
             geometry,
             lu,
             solution: vec![0.0; n],
+            locals: (0..model.elements.len()).map(|_| LocalSystem::zero()).collect(),
         })
     }
 
@@ -288,19 +292,23 @@ impl Assembler {
         let body = body_kinematics(model, state, &seeds, &c_ag, inputs);
         let mut cursor = 0;
 
-        for (e, element) in model.elements.iter().enumerate() {
-            let mut local = LocalSystem::zero();
+        // Element systems are independent: evaluated in parallel into the workspace, then
+        // scattered in pattern order.
+        let geometry = &self.geometry;
+        self.locals.par_iter_mut().enumerate().for_each(|(e, local)| {
+            let element = &model.elements[e];
+            *local = LocalSystem::zero();
             let section = &model.sections[element.section];
             let nodes = element.nodes;
             let near = state.crv(nodes[1]);
             let unwrapped: [(Vector3<f64>, Matrix3<f64>); 3] =
                 nodes.map(|n| unwrap_with_jacobian(&state.crv(n), &near));
             let point = PointData::<3>::gather(state, &nodes, &unwrapped, inputs.inertia);
-            for gp in &self.geometry[e].stiffness_points {
-                add_stiffness_point(&mut local, section, gp, &point, &unwrapped, seeds.q);
+            for gp in &geometry[e].stiffness_points {
+                add_stiffness_point(local, section, gp, &point, &unwrapped, seeds.q);
             }
             if section.mass_per_length > 0.0 {
-                for gp in &self.geometry[e].mass_points {
+                for gp in &geometry[e].mass_points {
                     let kin = point.interpolate(&gp.n);
                     let mass = MassPoint {
                         mass: section.mass_per_length,
@@ -308,13 +316,15 @@ impl Assembler {
                         inertia: &section.inertia,
                         weight: gp.weight,
                     };
-                    add_mass_point(
-                        &mut local, &mass, &kin, &gp.n, &unwrapped, &body, &gravity_a, &rows, &seeds,
-                    );
+                    add_mass_point(local, &mass, &kin, &gp.n, &unwrapped, &body, &gravity_a, &rows, &seeds);
                 }
             }
-            cursor = self.scatter(&nodes, &local, cursor);
+        });
+        let locals = std::mem::take(&mut self.locals);
+        for (element, local) in model.elements.iter().zip(&locals) {
+            cursor = self.scatter(&element.nodes, local, cursor);
         }
+        self.locals = locals;
         for m in &model.lumped_masses {
             let mut local = LocalSystem::zero();
             let id = (state.crv(m.node), Matrix3::identity());
