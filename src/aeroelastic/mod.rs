@@ -34,3 +34,18 @@ pub enum AeroelasticError {
     #[error("invalid settings: {0}")]
     InvalidSettings(String),
 }
+
+/// Ranges shared by the relaxed fixed-point iterations (static and dynamic coupling):
+/// at least one iteration, a tolerance in (0, 1) and a relaxation factor in (0, 1].
+pub(crate) fn check_iteration(max_iterations: usize, tolerance: f64, relaxation: f64) -> Result<(), String> {
+    if max_iterations == 0 {
+        return Err("max_iterations must be at least 1".into());
+    }
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        return Err("tolerance must be in (0, 1)".into());
+    }
+    if !(relaxation > 0.0 && relaxation <= 1.0) {
+        return Err("relaxation must be in (0, 1]".into());
+    }
+    Ok(())
+}

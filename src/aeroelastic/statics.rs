@@ -58,15 +58,7 @@ impl Default for StaticCouplingSettings {
 impl StaticCouplingSettings {
     /// Check the ranges.
     pub fn validate(&self) -> Result<(), String> {
-        if self.max_iterations == 0 {
-            return Err("max_iterations must be at least 1".into());
-        }
-        if !(self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err("tolerance must be in (0, 1)".into());
-        }
-        if !(self.relaxation > 0.0 && self.relaxation <= 1.0) {
-            return Err("relaxation must be in (0, 1]".into());
-        }
+        super::check_iteration(self.max_iterations, self.tolerance, self.relaxation)?;
         self.newton.validate()
     }
 }
