@@ -226,6 +226,13 @@ pub fn table(study: &Study, shard_count: usize) -> String {
     for (t, sh) in study.tasks.iter().zip(shards) {
         let _ = writeln!(s, "{:>5}  {:<16}  {:>5}  {}", t.index, t.id, sh, t.label());
     }
+    for r in &study.repeats {
+        let _ = writeln!(
+            s,
+            "grid point {} is task {} again (it differs only in settings the task does not use): planned once",
+            r.label, r.same_as
+        );
+    }
     s
 }
 

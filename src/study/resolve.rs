@@ -21,8 +21,22 @@ pub struct Study {
     pub text: String,
     /// The parsed spec.
     pub spec: StudySpec,
-    /// The tasks: product outermost (first path slowest), zip innermost.
+    /// The tasks: product outermost (first path slowest), zip innermost. Grid points that
+    /// resolve to the same task as an earlier one are planned once (see `repeats`).
     pub tasks: Vec<ResolvedTask>,
+    /// The grid points dropped as repeats of an earlier task, in grid order.
+    pub repeats: Vec<RepeatedPoint>,
+}
+
+/// A grid point whose resolved configuration equals that of an earlier task: its swept values
+/// differ only in settings the task does not use (e.g. `flight.sideslip_axis` without
+/// side-slip), so it is the same task and runs once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RepeatedPoint {
+    /// The swept values of the dropped grid point, as [`ResolvedTask::label`].
+    pub label: String,
+    /// The plan index of the task it repeats.
+    pub same_as: usize,
 }
 
 /// Paths that identify the study rather than a task; they cannot be swept.
@@ -183,7 +197,26 @@ pub fn from_text(file: &Path, text: &str) -> Result<Study, StudyError> {
     if !diagnostics.is_empty() {
         return Err(StudyError::Invalid { diagnostics: sorted(diagnostics) });
     }
-    Ok(Study { file: file.to_owned(), text: text.to_owned(), spec, tasks })
+    let (tasks, repeats) = merge_repeats(tasks);
+    Ok(Study { file: file.to_owned(), text: text.to_owned(), spec, tasks, repeats })
+}
+
+/// Keep the first task of each id, renumbered in plan order; report the others.
+fn merge_repeats(all: Vec<ResolvedTask>) -> (Vec<ResolvedTask>, Vec<RepeatedPoint>) {
+    let mut tasks: Vec<ResolvedTask> = Vec::with_capacity(all.len());
+    let mut repeats = Vec::new();
+    let mut first: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for mut t in all {
+        match first.get(&t.id) {
+            Some(&index) => repeats.push(RepeatedPoint { label: t.label(), same_as: index }),
+            None => {
+                t.index = tasks.len();
+                first.insert(t.id.clone(), t.index);
+                tasks.push(t);
+            }
+        }
+    }
+    (tasks, repeats)
 }
 
 /// One swept path.
@@ -244,6 +277,16 @@ pub fn resolve(spec: &StudySpec) -> TaskConfig {
         && f.pitch_deg.is_none()
     {
         f.pitch_deg = Some(0.0);
+    }
+    if let Some(f) = flight.as_mut() {
+        // Settings that do nothing for this task take their defaults, so that they do not
+        // change its id (and a sweep over them does not plan the same task twice).
+        if !f.sideslip {
+            f.sideslip_axis = SlideAxis::default();
+        }
+        if !f.gravity || !matches!(k, AnalysisKind::Manoeuvre | AnalysisKind::OptimalControl) {
+            f.gravity_frame = GravitySpec::default();
+        }
     }
     let aero = take(k, "aero", &spec.aero);
     let mut simulation = take(k, "simulation", &spec.simulation);
@@ -370,4 +413,56 @@ fn parse_yaml_path(s: &str) -> FieldPath {
 fn sorted(mut d: Vec<Diagnostic>) -> Vec<Diagnostic> {
     d.sort_by_key(|x| x.position.map_or((usize::MAX, usize::MAX), |p| (p.line, p.column)));
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SWEPT_AXIS: &str = "study: repeats
+kind: manoeuvre
+wing: { preset: hale, support: hinge }
+control: { aileron_deg: [[0.0, 0.0], [1.0, 5.0]] }
+sweep:
+  product:
+    flight.sideslip: [false, true]
+    flight.sideslip_axis: [ground, body]
+";
+
+    #[test]
+    fn grid_points_differing_in_unused_settings_are_one_task() {
+        let study = from_text(Path::new("repeats.yaml"), SWEPT_AXIS).unwrap();
+        // Without side-slip the slide axis does nothing: (false, body) is (false, ground).
+        assert_eq!(study.tasks.len(), 3);
+        assert_eq!(study.tasks.iter().map(|t| t.index).collect::<Vec<_>>(), [0, 1, 2]);
+        let flights: Vec<_> = study.tasks.iter().map(|t| t.config.flight.clone().unwrap()).collect();
+        assert!(!flights[0].sideslip && flights[0].sideslip_axis == SlideAxis::Ground);
+        assert!(flights[1].sideslip && flights[1].sideslip_axis == SlideAxis::Ground);
+        assert!(flights[2].sideslip && flights[2].sideslip_axis == SlideAxis::Body);
+        assert_eq!(study.repeats.len(), 1);
+        assert_eq!(study.repeats[0].same_as, 0);
+        assert!(
+            study.repeats[0].label.contains("flight.sideslip_axis=\"body\""),
+            "{}",
+            study.repeats[0].label
+        );
+    }
+
+    #[test]
+    fn the_weight_frame_of_a_static_kind_does_not_change_its_id() {
+        let text = |frame: &str| {
+            format!(
+                "study: frame\nkind: static_aeroelastic\nwing: {{ preset: hale }}\nflight: {{ gravity_frame: {frame} }}\n"
+            )
+        };
+        let id = |frame: &str| from_text(Path::new("frame.yaml"), &text(frame)).unwrap().tasks[0].id.clone();
+        assert_eq!(id("body"), id("ground"));
+        let with_gravity = |frame: &str| {
+            let t = format!(
+                "study: frame\nkind: manoeuvre\nwing: {{ preset: hale, support: hinge }}\nflight: {{ gravity_frame: {frame} }}\ncontrol: {{ aileron_deg: [[0.0, 0.0], [1.0, 5.0]] }}\n"
+            );
+            from_text(Path::new("frame.yaml"), &t).unwrap().tasks[0].id.clone()
+        };
+        assert_ne!(with_gravity("body"), with_gravity("ground"), "a manoeuvre uses the weight's frame");
+    }
 }

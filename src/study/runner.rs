@@ -144,6 +144,13 @@ pub fn run_with(study: &Study, opts: &RunOptions, execute: &Executor) -> Result<
             pending.len(),
             opts.jobs
         );
+        if !study.repeats.is_empty() {
+            eprintln!(
+                "{} grid points repeat an earlier task (they differ only in settings it does not use) \
+                 and are planned once; `flexwing plan` lists them",
+                study.repeats.len()
+            );
+        }
     }
     let bars = (display == Display::Auto).then(|| {
         let multi = MultiProgress::new();

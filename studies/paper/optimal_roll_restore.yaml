@@ -4,8 +4,12 @@
 # fig7_roll_30ms.yaml, with its side-slip model: slide along the body span, weight fixed in
 # A), trimmed for 488 N. The paper does not give N_tau for
 # this case; 14 control points as in its other cases (knot spacing 1.15 s). Its initial
-# guess (Fig. 14) is not tabulated: here full right aileron from 1 s to 9 s, back to zero at
-# 10 s, fitted within the limits. dt = c / (M U) = 1/120 s: 1800 steps per simulation.
+# guess (Fig. 14) is not tabulated: here a doublet within the limits, full right aileron to
+# 5 s, full left from 6.4 s to 9 s, zero from 10 s (eq. 11 = -0.167 before optimising).
+# The guess picks the basin: eq. (11) has a second minimum where the hinged wing rolls on to
+# 90 deg, there its lift and so F_X vanish without restoring anything (held full right to
+# 9 s, the optimiser found it: -0.182, rolled to 98 deg; see BENCHMARKS.md).
+# dt = c / (M U) = 1/120 s: 1800 steps per simulation.
 # Fidelity: prescribed wake of 25 chords (see optimal_roll.yaml).
 study: optimal_roll_restore
 description: Maximise the side force, then restore the attitude (paper eq. 11, Figs. 14-15)
@@ -41,7 +45,7 @@ optimal:
   max_aileron_deg: 10.5
   max_rate_deg_s: 15.0
   initial_guess:
-    aileron_deg: [[0.0, 0.0], [1.0, 10.5], [9.0, 10.5], [10.0, 0.0], [15.0, 0.0]]
+    aileron_deg: [[0.0, 0.0], [0.7, 10.5], [5.0, 10.5], [6.4, -10.5], [9.0, -10.5], [10.0, 0.0], [15.0, 0.0]]
   tolerance: 0.001
   absolute_tolerance: 0.0001   # also stop at a cost change below 0.01 % (SLSQP's test)
   max_iterations: 20           # the optimal_roll.yaml cases stop in 19-21 iterations
