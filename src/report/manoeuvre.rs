@@ -50,7 +50,7 @@ pub fn report(w: &mut ReportWriter, data: &StudyData) -> Result<(), ReportError>
     w.heading(2, "Span-wise loads (Fig. 5)");
     snapshots::span_loads_at(w, data, &FIG5_TIMES_S)?;
     w.heading(2, "Tip deflection and twist (Fig. 6)");
-    time_histories::tip_deflection(w, &hs)?;
+    time_histories::tip_deflection(w, &hs, "Tip vertical deflection (Fig. 6a)")?;
     time_histories::tip_twist(w, &hs)?;
     w.heading(2, "Elastic axis snapshots (Fig. 8)");
     snapshots::axis_snapshots(w, data)

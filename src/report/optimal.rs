@@ -1,8 +1,8 @@
 //! `optimal_control`: the optimiser's history (`iterates`: cost against iteration) and the
 //! optimal manoeuvre's time history (`timeseries` of the optimal simulation): aileron
 //! deflection and rate with their limits, side force with the target F_r over the window
-//! [T_v, T_v + T_s] (Figs. 10–14), roll attitude (Fig. 11), and elastic axis snapshots
-//! (Figs. 9, 15).
+//! [T_v, T_v + T_s] (Figs. 10–14), roll attitude (Fig. 11), tip deflection (Fig. 15a) and
+//! elastic axis snapshots (Figs. 9, 15).
 
 use super::ReportError;
 use super::data::{Run, StudyData};
@@ -115,6 +115,8 @@ pub fn report(w: &mut ReportWriter, data: &StudyData) -> Result<(), ReportError>
     )?;
     w.heading(2, "Roll attitude (Fig. 11)");
     time_histories::roll(w, &hs, "Roll attitude")?;
+    w.heading(2, "Tip deflection (Fig. 15a)");
+    time_histories::tip_deflection(w, &hs, "Tip vertical deflection (Fig. 15a)")?;
     w.heading(2, "Elastic axis snapshots (Figs. 9, 15)");
     snapshots::axis_snapshots(w, data)
 }

@@ -201,14 +201,14 @@ pub fn side_force(
     )
 }
 
-/// Left and right tip deflection in A over the semi-span (Fig. 6a).
-pub fn tip_deflection(w: &mut ReportWriter, hs: &[History<'_>]) -> Result<(), ReportError> {
+/// Left and right tip deflection in A over the semi-span (Figs. 6a, 15a), under `title`.
+pub fn tip_deflection(w: &mut ReportWriter, hs: &[History<'_>], title: &str) -> Result<(), ReportError> {
     per_group(
         w,
         hs,
         Panel {
             name: "tip_deflection",
-            title: "Tip vertical deflection (Fig. 6a)",
+            title,
             y_label: "Δz_A / L",
             caption: "Vertical tip deflection over the semi-span in the body frame A (tip relative to the hinge, \
          rotated back by the trim pitch and the roll; from `timeseries.tip_*_m`); right solid, left dashed.",
