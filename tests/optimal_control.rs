@@ -15,7 +15,8 @@
 //!   |β̇| ≤ 15°/s to 1 % (the limits are sampled 16 times per knot interval);
 //! - gradient runs resumed from checkpoints (`marched_step_fraction` below 0.95);
 //! - the last iterate's coefficients, run as a `manoeuvre` with `control.bspline`, give the
-//!   optimal history's side force to 1e-6 N.
+//!   optimal history's side force to 1e-6 N, and as `initial_guess.coefficients_deg` start a
+//!   new optimisation at the final cost (1e-9) that the SQP does not raise.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -180,6 +181,34 @@ fn optimal_roll_lowers_the_cost_within_the_limits() {
     let worst_beta = right.iter().zip(&right2).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     println!("rerun as a manoeuvre: max |ΔF_X| {worst:.2e} N, max |Δβ| {worst_beta:.2e}°");
     assert!(worst < 1e-6 && worst_beta < 1e-9, "ΔF_X {worst:e} N, Δβ {worst_beta:e}°");
+
+    // The same coefficients as `initial_guess.coefficients_deg` start a new optimisation at
+    // the optimum: its iteration 0 costs the final cost, and the SQP keeps it.
+    let warm =
+        STUDY.replace("study: oc_tiny", "study: oc_warm").replace("max_iterations: 3", "max_iterations: 1")
+            + &format!("  initial_guess: {{ coefficients_deg: [{}] }}\n", last_x.join(", "));
+    let warm_file = dir.join("warm.yaml");
+    std::fs::write(&warm_file, &warm).unwrap();
+    let warm_lake = dir.join("warm_lake");
+    let out = Command::new(BIN)
+        .args([
+            "run",
+            warm_file.to_str().unwrap(),
+            "--out",
+            warm_lake.to_str().unwrap(),
+            "--quiet",
+            "--jobs",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{warm}\n{}", String::from_utf8_lossy(&out.stderr));
+    let it2 =
+        collect(scan(&warm_lake, Table::Iterates).unwrap().sort(["iteration"], Default::default())).unwrap();
+    let cost2 = column(&it2, "cost");
+    println!("warm start: iteration 0 cost {:.9} (final {last:.9}), then {:?}", cost2[0], &cost2[1..]);
+    assert!((cost2[0] - last).abs() < 1e-9, "warm start {} vs final {last}", cost2[0]);
+    assert!(cost2.iter().all(|c| *c <= cost2[0] + 1e-12), "{cost2:?}");
 }
 
 #[test]
@@ -196,6 +225,23 @@ fn invalid_optimal_blocks_name_file_line_and_field() {
     let out = Command::new(BIN).args(["validate", file.to_str().unwrap()]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let text = String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    let coefficients = dir.join("bad_coefficients.yaml");
+    std::fs::write(
+        &coefficients,
+        "study: bad\nkind: optimal_control\nwing: {}\noptimal:\n  control_points: 4\n  \
+         initial_guess: { coefficients_deg: [1.0, 2.0, 40.0] }\n",
+    )
+    .unwrap();
+    let out = Command::new(BIN).args(["validate", coefficients.to_str().unwrap()]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let text2 = String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    for expected in [
+        "bad_coefficients.yaml:6:38: optimal.initial_guess.coefficients_deg: expected N_c = control_points + spline_order - 1 = 6 coefficients, found 3",
+        "bad_coefficients.yaml:6:39: optimal.initial_guess.coefficients_deg[0]: expected 0 (the deflection starts at zero), found 1",
+        "bad_coefficients.yaml:6:49: optimal.initial_guess.coefficients_deg[2]: expected a coefficient in [-30, 30] deg, found 40",
+    ] {
+        assert!(text2.contains(expected), "missing `{expected}` in:\n{text2}");
+    }
     for expected in [
         "bad.yaml:7:10: optimal.t_v_s: expected either t_v_fraction or t_v_s, not both",
         "bad.yaml:8:10: optimal.t_s_s: expected T_v + T_s ≤ simulation.duration_s = 7 s, found 3 + 5 s",

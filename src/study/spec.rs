@@ -488,7 +488,8 @@ pub enum OptimalCost {
     MaxSideForceThenRestore,
 }
 
-/// The starting point of the optimisation: `zero` or `{ aileron_deg: [[t_s, deg], ...] }`.
+/// The starting point of the optimisation: `zero`, `{ aileron_deg: [[t_s, deg], ...] }` or
+/// `{ coefficients_deg: [u_0, ...] }`.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 #[serde(untagged)]
 pub enum InitialGuess {
@@ -496,6 +497,8 @@ pub enum InitialGuess {
     Named(NamedGuess),
     /// A piecewise-linear history fitted to the B-spline.
     Table(GuessTable),
+    /// The B-spline coefficients themselves, e.g. an optimum of another fidelity.
+    Coefficients(GuessCoefficients),
 }
 
 impl<'de> Deserialize<'de> for InitialGuess {
@@ -506,14 +509,18 @@ impl<'de> Deserialize<'de> for InitialGuess {
         enum Raw {
             Name(String),
             Table(GuessTable),
+            Coefficients(GuessCoefficients),
         }
-        let expected = "expected `zero` or `{ aileron_deg: [[t_s, deg], ...] }`";
+        let expected =
+            "expected `zero`, `{ aileron_deg: [[t_s, deg], ...] }` or `{ coefficients_deg: [deg, ...] }`";
         match Raw::deserialize(d) {
             Ok(Raw::Name(n)) if n == "zero" => Ok(Self::Named(NamedGuess::Zero)),
             Ok(Raw::Name(n)) => Err(serde::de::Error::custom(format!("{expected}, found `{n}`"))),
             Ok(Raw::Table(t)) => Ok(Self::Table(t)),
+            Ok(Raw::Coefficients(c)) => Ok(Self::Coefficients(c)),
             Err(_) => Err(serde::de::Error::custom(format!(
-                "{expected} (a map with the one field aileron_deg: a list of [time, deflection] pairs)"
+                "{expected} (a map with the one field aileron_deg, a list of [time, deflection] pairs, \
+                 or coefficients_deg, a list of numbers)"
             ))),
         }
     }
@@ -542,6 +549,16 @@ pub struct GuessTable {
     /// Breakpoints (t_s, β_R in deg) of a piecewise-linear history; times strictly
     /// increasing, |β| ≤ 30°.
     pub aileron_deg: Vec<[f64; 2]>,
+}
+
+/// An initial guess as the N_c = N_τ + p − 1 B-spline coefficients, used as given (the SQP
+/// restores the limits if they are not met).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GuessCoefficients {
+    /// u_0 … u_{N_c − 1}, deg: the `x` column of an `iterates` row (the same basis:
+    /// `control_points`, `spline_order` and the horizon). u_0 = 0 (β(0) = 0), |u| ≤ 30°.
+    pub coefficients_deg: Vec<f64>,
 }
 
 /// Finite-difference gradients of the optimisation.
@@ -602,7 +619,9 @@ pub struct OptimalSpec {
     /// Rate limit β̇_max, deg/s (> 0). Default: 15.0.
     #[serde(default = "default_aileron_rate")]
     pub max_rate_deg_s: f64,
-    /// Starting point: `zero` or `{ aileron_deg: [[t_s, deg], ...] }`. Default: `zero`.
+    /// Starting point: `zero`, `{ aileron_deg: [[t_s, deg], ...] }` (fitted to the B-spline
+    /// within the limits) or `{ coefficients_deg: [...] }` (the N_c coefficients as given, e.g.
+    /// the `x` of an `iterates` row of a cheaper fidelity). Default: `zero`.
     #[serde(default)]
     pub initial_guess: InitialGuess,
     /// Stop (when feasible) at this relative change of the cost between iterates, in (0, 1).

@@ -432,6 +432,26 @@ fn optimal(is: &mut Issues, at: &FieldPath, o: &OptimalSpec, duration_s: f64) {
             }
         }
     }
+    if let InitialGuess::Coefficients(GuessCoefficients { coefficients_deg: u }) = &o.initial_guess {
+        let path = at.key("initial_guess").key("coefficients_deg");
+        let n_c = (o.control_points + o.spline_order).saturating_sub(1);
+        if u.len() != n_c {
+            is.push(
+                path.clone(),
+                format!(
+                    "expected N_c = control_points + spline_order - 1 = {n_c} coefficients, found {}",
+                    u.len()
+                ),
+            );
+        }
+        for (i, v) in u.iter().enumerate() {
+            if i == 0 && *v != 0.0 {
+                is.push(path.index(0), format!("expected 0 (the deflection starts at zero), found {v}"));
+            } else if !(v.is_finite() && v.abs() <= 30.0) {
+                is.push(path.index(i), format!("expected a coefficient in [-30, 30] deg, found {v}"));
+            }
+        }
+    }
     if !(o.tolerance.is_finite() && o.tolerance > 0.0 && o.tolerance < 1.0) {
         is.push(at.key("tolerance"), format!("expected a number in (0, 1), found {}", o.tolerance));
     }

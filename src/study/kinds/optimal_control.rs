@@ -34,7 +34,7 @@ use crate::optimal::{
     minimise,
 };
 use crate::study::sink::{IterateRow, NoProgress, Progress, TaskOutcome, TaskSink};
-use crate::study::spec::{GuessTable, InitialGuess, NamedGuess, OptimalCost};
+use crate::study::spec::{GuessCoefficients, GuessTable, InitialGuess, NamedGuess, OptimalCost};
 use crate::study::task::TaskConfig;
 
 /// Samples per knot interval at which the optimal history's limits are checked.
@@ -82,6 +82,10 @@ pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress
                 Ok(u) => problem.variables(&u),
                 Err(e) => return TaskOutcome::Failed(format!("optimal.initial_guess: {e}")),
             }
+        }
+        InitialGuess::Coefficients(GuessCoefficients { coefficients_deg }) => {
+            let u: Vec<f64> = coefficients_deg.iter().map(|d| d.to_radians()).collect();
+            problem.variables(&u)
         }
     };
     let settings = SqpSettings {
