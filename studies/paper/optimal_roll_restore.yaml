@@ -5,10 +5,11 @@
 # A), trimmed for 488 N. The paper does not give N_tau for
 # this case; 14 control points as in its other cases (knot spacing 1.15 s). Its initial
 # guess (Fig. 14) is not tabulated: here a doublet within the limits, full right aileron to
-# 5 s, full left from 6.4 s to 9 s, zero from 10 s (eq. 11 = -0.167 before optimising).
+# 5 s, full left from 6.4 s to 9 s, zero from 10 s (eq. 11 = -0.241 once fitted). Its
+# optimum is the paper's Fig. 14 (-0.312 in 20 iterations, ~50 min alone; BENCHMARKS.md).
 # The guess picks the basin: eq. (11) has a second minimum where the hinged wing rolls on to
 # 90 deg, there its lift and so F_X vanish without restoring anything (held full right to
-# 9 s, the optimiser found it: -0.182, rolled to 98 deg; see BENCHMARKS.md).
+# 9 s, the optimiser found it: -0.182, rolled to 98 deg).
 # dt = c / (M U) = 1/120 s: 1800 steps per simulation.
 # Fidelity: prescribed wake of 25 chords (see optimal_roll.yaml).
 study: optimal_roll_restore
