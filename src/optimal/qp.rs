@@ -13,6 +13,10 @@
 //! When the linearised constraints are inconsistent, the QP is re-solved in elastic form
 //! (as SLSQP does): one variable δ ∈ [0, 1] relaxes the equality and violated inequality
 //! rows to c (1 − δ) + J d, penalised by ½ ρ δ²; d = 0, δ = 1 is always feasible.
+//!
+//! Each form is solved to tight tolerances first (1e-12: the step's active set decides the
+//! limit point), then, when Clarabel cannot make progress at that accuracy (an ill-conditioned
+//! B near a noisy optimum), to Clarabel's default ones (1e-8).
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -55,24 +59,40 @@ pub(crate) struct QpSolution {
     pub nu_lower: DVector<f64>,
     /// Whether the elastic form was needed (and δ).
     pub relaxed: Option<f64>,
+    /// The accuracy it was solved to.
+    pub accuracy: Accuracy,
 }
 
 /// Why the QP could not be solved.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct QpFailure(pub String);
 
-/// Solves the QP; falls back to the elastic form when the plain one fails.
-pub(crate) fn solve(data: &QpData<'_>) -> Result<QpSolution, QpFailure> {
-    match solve_form(data, None) {
-        Ok(s) => Ok(s),
-        Err(first) => {
-            let scale = data.gradient.amax().max(1.0) * 1e4;
-            solve_form(data, Some(scale)).map_err(|e| QpFailure(format!("{}; elastic QP: {}", first.0, e.0)))
-        }
-    }
+/// How accurately Clarabel solves a QP.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Accuracy {
+    /// Gap and feasibility to 1e-12.
+    Tight,
+    /// Clarabel's defaults (1e-8).
+    Default,
 }
 
-fn solve_form(data: &QpData<'_>, elastic: Option<f64>) -> Result<QpSolution, QpFailure> {
+/// Solves the QP: the plain form, then the elastic one, each at [`Accuracy::Tight`] and then
+/// [`Accuracy::Default`]; the error lists every attempt.
+pub(crate) fn solve(data: &QpData<'_>) -> Result<QpSolution, QpFailure> {
+    let elastic = data.gradient.amax().max(1.0) * 1e4;
+    let mut failures = Vec::new();
+    for (form, penalty) in [("QP", None), ("elastic QP", Some(elastic))] {
+        for accuracy in [Accuracy::Tight, Accuracy::Default] {
+            match solve_form(data, penalty, accuracy) {
+                Ok(s) => return Ok(s),
+                Err(e) => failures.push(format!("{form} ({accuracy:?}): {}", e.0)),
+            }
+        }
+    }
+    Err(QpFailure(failures.join("; ")))
+}
+
+fn solve_form(data: &QpData<'_>, elastic: Option<f64>, accuracy: Accuracy) -> Result<QpSolution, QpFailure> {
     let n = data.gradient.len();
     let nv = n + usize::from(elastic.is_some());
     // Triplets of the constraint matrix and the right-hand side.
@@ -167,15 +187,19 @@ fn solve_form(data: &QpData<'_>, elastic: Option<f64>) -> Result<QpSolution, QpF
         .filter(|(m, _)| *m > 0)
         .map(|(m, zero)| if zero { ZeroConeT(m) } else { NonnegativeConeT(m) })
         .collect();
-    // Tight tolerances: the step's active set (and so the limit point) must be accurate.
-    let settings = DefaultSettings::<f64> {
-        verbose: false,
-        max_iter: 200,
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-12,
-        tol_ktratio: 1e-10,
-        ..DefaultSettings::default()
+    let settings = match accuracy {
+        Accuracy::Tight => DefaultSettings::<f64> {
+            verbose: false,
+            max_iter: 200,
+            tol_gap_abs: 1e-12,
+            tol_gap_rel: 1e-12,
+            tol_feas: 1e-12,
+            tol_ktratio: 1e-10,
+            ..DefaultSettings::default()
+        },
+        Accuracy::Default => {
+            DefaultSettings::<f64> { verbose: false, max_iter: 200, ..DefaultSettings::default() }
+        }
     };
     let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
         .map_err(|e| QpFailure(format!("Clarabel set-up: {e:?}")))?;
@@ -213,5 +237,61 @@ fn solve_form(data: &QpData<'_>, elastic: Option<f64>) -> Result<QpSolution, QpF
         nu_upper,
         nu_lower,
         relaxed: elastic.map(|_| x[n]),
+        accuracy,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bound-constrained QP in 15 variables with B of condition number 1e6 (eigenvalues
+    /// 1 … 1e6 along random directions): Clarabel 0.11 stops on InsufficientProgress at the
+    /// tight accuracy, so [`solve`] must get there through its fallbacks. Its solution must
+    /// satisfy the KKT conditions of the box QP: (B d + g)_i = 0 where l < d_i < u, ≤ 0 at the
+    /// upper bound, ≥ 0 at the lower one.
+    #[test]
+    fn an_ill_conditioned_box_qp_meets_its_kkt_conditions() {
+        let n = 15;
+        let mut state = 7u64;
+        let mut uniform = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let q = DMatrix::from_fn(n, n, |_, _| uniform()).qr().q();
+        let eig = DVector::from_fn(n, |i, _| 1e6f64.powf(i as f64 / (n - 1) as f64));
+        let b = &q * DMatrix::from_diagonal(&eig) * q.transpose();
+        let g = DVector::from_fn(n, |_, _| uniform());
+        let (none, none_j) = (DVector::zeros(0), DMatrix::zeros(0, n));
+        let empty = || Block { value: &none, jacobian: &none_j };
+        let data = QpData {
+            hessian: &b,
+            gradient: &g,
+            eq: [empty(), empty()],
+            ineq: [empty(), empty()],
+            lower: DVector::from_element(n, -1.0),
+            upper: DVector::from_element(n, 1.0),
+        };
+        let tight = solve_form(&data, None, Accuracy::Tight).map(|_| ());
+        println!("tight accuracy alone: {tight:?}");
+        let sol = solve(&data).expect("the fallbacks solve it");
+        let d = &sol.step;
+        let r = &b * d + &g;
+        let scale = g.amax().max((&b * d).amax());
+        let mut worst = 0.0f64;
+        for i in 0..n {
+            assert!(d[i].abs() <= 1.0 + 1e-8, "bound {i}: {}", d[i]);
+            let kkt = if d[i] > 1.0 - 1e-6 {
+                r[i].max(0.0)
+            } else if d[i] < -1.0 + 1e-6 {
+                (-r[i]).max(0.0)
+            } else {
+                r[i].abs()
+            };
+            worst = worst.max(kkt / scale);
+        }
+        println!("accuracy {:?}, relaxed {:?}, KKT residual {worst:.2e}", sol.accuracy, sol.relaxed);
+        assert!(sol.relaxed.is_none(), "a consistent QP needs no elastic relaxation");
+        assert!(worst < 1e-6, "KKT residual {worst:e}");
+    }
 }

@@ -116,6 +116,9 @@ pub struct SqpResult {
     pub multipliers_eq: Vec<f64>,
     /// Multipliers of g (≥ 0), length m_in.
     pub multipliers_ineq: Vec<f64>,
+    /// QP subproblems that only a fallback solved: the elastic form, Clarabel's default
+    /// accuracy instead of the tight one, or a restart of B from the identity.
+    pub qp_fallbacks: usize,
 }
 
 /// Errors before the iteration starts.
@@ -277,6 +280,7 @@ pub fn minimise<P: Problem + ?Sized>(
     let mut lambda = [DVector::zeros(m_h), DVector::zeros(m_g)];
     let mut kkt = f64::INFINITY;
     let mut small_changes = 0usize;
+    let qp_fallbacks = std::cell::Cell::new(0usize);
     let finish =
         |status: SqpStatus, message: String, pt: &Point, it: usize, kkt: f64, lambda: &[DVector<f64>; 2]| {
             let unscale = |l: &DVector<f64>, w: &DVector<f64>| -> Vec<f64> {
@@ -293,6 +297,7 @@ pub fn minimise<P: Problem + ?Sized>(
                 n_evaluations: evaluator.count(),
                 multipliers_eq: unscale(&lambda[0], &scaling.w_h),
                 multipliers_ineq: unscale(&lambda[1], &scaling.w_g),
+                qp_fallbacks: qp_fallbacks.get(),
             }
         };
     for iteration in 1..=settings.max_iterations {
@@ -306,10 +311,32 @@ pub fn minimise<P: Problem + ?Sized>(
             lower: &lo - &pt.z,
             upper: &hi - &pt.z,
         };
+        // When no form solves, restart the quasi-Newton model from the identity (as SLSQP
+        // does) and try once more.
+        let mut restarted = false;
         let sol = match qp::solve(&data) {
             Ok(sol) => sol,
-            Err(e) => return Ok(finish(SqpStatus::QpFailed, e.0, &pt, iteration - 1, kkt, &lambda)),
+            Err(first) => {
+                let identity = DMatrix::identity(n, n);
+                match qp::solve(&QpData { hessian: &identity, ..data }) {
+                    Ok(sol) => {
+                        restarted = true;
+                        sol
+                    }
+                    Err(e) => {
+                        let msg = format!("{}; with B = I: {}", first.0, e.0);
+                        return Ok(finish(SqpStatus::QpFailed, msg, &pt, iteration - 1, kkt, &lambda));
+                    }
+                }
+            }
         };
+        if restarted {
+            hess = DMatrix::identity(n, n);
+            first_update = true;
+        }
+        if restarted || sol.relaxed.is_some() || sol.accuracy != qp::Accuracy::Tight {
+            qp_fallbacks.set(qp_fallbacks.get() + 1);
+        }
         let d = &sol.step;
         // Powell's penalty update: μ_i = max(|λ_i|, (μ_i + |λ_i|) / 2).
         let multipliers = [&sol.eq[0], &sol.ineq[0], &sol.eq[1], &sol.ineq[1]];

@@ -19,7 +19,7 @@
 //! simulation diverged: the line search stepped back), `max_constraint_violation` (of the
 //! optimal history, sampled at 64 points per knot interval, relative to the limits: 0 when
 //! both hold, 0.01 = 1 % over), `max_aileron_reached_deg`, `max_rate_reached_deg_s`,
-//! `kkt_residual`, `optimiser_wall_s`. Status: `ok` when the SQP converged, `max_iterations`,
+//! `kkt_residual`, `qp_fallbacks`, `optimiser_wall_s`. Status: `ok` when the SQP converged, `max_iterations`,
 //! else `failed` with the SQP's status and message (the tables of the last accepted iterate
 //! are still written).
 
@@ -132,6 +132,7 @@ pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress
     sink.metric("marched_step_fraction", problem.marched_steps() as f64 / full_steps, "1");
     record_failures(sink, &problem);
     sink.metric("kkt_residual", result.kkt_residual, "1");
+    sink.metric("qp_fallbacks", result.qp_fallbacks as f64, "1");
     sink.metric("optimiser_wall_s", optimiser_wall_s, "s");
     let input = problem.input(&result.x);
     let (amp, rate) = extremes(&param, &input);
