@@ -9,8 +9,12 @@ use polars::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let lake = Path::new("results");
+    // The newest run of each grid point (a lake keeps the results of older solver versions).
     let params = scan(lake, Table::Runs)?
-        .filter(col("study").eq(lit("quickstart")).and(col("status").eq(lit("ok"))))
+        .filter(col("study").eq(lit("quickstart")))
+        .sort(["finished_unix_s"], SortMultipleOptions::default())
+        .unique_stable_generic(Some(vec![col("sweep_json")]), UniqueKeepStrategy::Last)
+        .filter(col("status").eq(lit("ok")))
         .select([col("task_id"), col("stiffness_factor"), col("sideslip")]);
     let table = scan(lake, Table::Metrics)?
         .filter(col("name").eq(lit("peak_side_force_ratio")))

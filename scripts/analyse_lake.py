@@ -4,8 +4,13 @@ import polars as pl
 runs = pl.scan_parquet("results/runs/**/*.parquet", hive_partitioning=True)
 metrics = pl.scan_parquet("results/metrics/**/*.parquet", hive_partitioning=True)
 ts = pl.scan_parquet("results/timeseries/**/*.parquet", hive_partitioning=True)
-params = runs.filter(pl.col("study") == "quickstart", pl.col("status") == "ok").select(
-    "task_id", "stiffness_factor", "sideslip"
+# The newest run of each grid point (a lake keeps the results of older solver versions).
+params = (
+    runs.filter(pl.col("study") == "quickstart")
+    .sort("finished_unix_s")
+    .unique(subset="sweep_json", keep="last", maintain_order=True)
+    .filter(pl.col("status") == "ok")
+    .select("task_id", "stiffness_factor", "sideslip")
 )
 
 # Table 2 at low resolution: peak side force over the initial lift (%), decay rate (N/s), final roll.
