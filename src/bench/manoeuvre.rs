@@ -7,10 +7,10 @@ use std::time::Instant;
 
 use super::BenchReport;
 use crate::aeroelastic::{
-    AeroelasticModel, AeroelasticSimulation, AileronLayout, DynamicCouplingSettings, FlightCondition,
-    StaticCouplingSettings, StepStatus, TrimSettings, trim,
+    AeroelasticModel, AileronLayout, DynamicCouplingSettings, FlightCondition, StaticCouplingSettings,
+    TrimSettings, trim,
 };
-use crate::manoeuvre::PiecewiseLinear;
+use crate::manoeuvre::{ManoeuvreSetup, PiecewiseLinear, RunEnd, simulate};
 use crate::uvlm::{UvlmSettings, wake_rows};
 use crate::wing::{Support, WingDefinition};
 
@@ -46,33 +46,31 @@ pub fn run(duration_s: f64) -> Result<BenchReport, crate::Error> {
         )
         .map_err(|e| crate::Error::Bench(e.to_string()))?;
         let flight = FlightCondition { speed_mps: speed, density_kg_m3: rho, pitch_rad: trimmed.pitch_rad };
-        let start = Instant::now();
-        let mut sim = AeroelasticSimulation::new(
-            &model,
-            &trimmed.equilibrium.state,
+        let setup = ManoeuvreSetup {
+            model: &model,
+            equilibrium: trimmed.equilibrium.state.clone(),
             flight,
             uvlm,
-            DynamicCouplingSettings::default(),
-            dt,
-            rows,
-        )
-        .map_err(|e| crate::Error::Bench(e.to_string()))?;
-        let mut fsi = 0;
-        for _ in 0..steps {
-            match sim.step(&input).map_err(|e| crate::Error::Bench(e.to_string()))? {
-                StepStatus::Converged => fsi += sim.record().fsi_iterations,
-                StepStatus::Diverged(why) => return Err(crate::Error::Bench(why)),
+            coupling: DynamicCouplingSettings::default(),
+            dt_s: dt,
+            wake_rows: rows,
+            steps,
+        };
+        let start = Instant::now();
+        let run = simulate(&setup, &input, None).map_err(|e| crate::Error::Bench(e.to_string()))?;
+        let wall = start.elapsed().as_secs_f64();
+        match &run.end {
+            RunEnd::Completed => {}
+            RunEnd::Diverged { reason: why, .. } | RunEnd::Failed { message: why, .. } => {
+                return Err(crate::Error::Bench(why.clone()));
             }
         }
-        let wall = start.elapsed().as_secs_f64();
+        let fsi: usize = run.records[1..].iter().map(|r| r.fsi_iterations).sum();
+        let timing = &run.timing;
         report.push(&format!("{key}_manoeuvre_s"), wall, "s");
-        report.push(&format!("{key}_uvlm_s"), sim.timing.uvlm_s, "s");
-        report.push(&format!("{key}_beam_s"), sim.timing.beam_s, "s");
-        report.push(
-            &format!("{key}_coupling_s"),
-            sim.timing.total_s - sim.timing.uvlm_s - sim.timing.beam_s,
-            "s",
-        );
+        report.push(&format!("{key}_uvlm_s"), timing.uvlm_s, "s");
+        report.push(&format!("{key}_beam_s"), timing.beam_s, "s");
+        report.push(&format!("{key}_coupling_s"), timing.total_s - timing.uvlm_s - timing.beam_s, "s");
         report.push(&format!("{key}_fsi_iterations_per_step"), fsi as f64 / steps as f64, "");
     }
     report.push("steps", steps as f64, "");
