@@ -9,10 +9,11 @@
 //! HINGE_MASS_KG for a point mass at the hinge (the rest of the aircraft, for side-slip).
 
 use flexwing::aeroelastic::{
-    AeroelasticModel, AeroelasticSimulation, AileronLayout, DynamicCouplingSettings, FlightCondition,
-    StaticCouplingSettings, StepStatus, TrimSettings, trim,
+    AeroelasticModel, AileronLayout, DynamicCouplingSettings, FlightCondition, StaticCouplingSettings,
+    TrimSettings, trim,
 };
-use flexwing::manoeuvre::PiecewiseLinear;
+use flexwing::manoeuvre::{ManoeuvreSetup, PiecewiseLinear, simulate};
+use flexwing::study::kinds::manoeuvre::slope;
 use flexwing::uvlm::{UvlmSettings, wake_rows};
 use flexwing::wing::{SlideAxis, Support, WingDefinition};
 
@@ -66,35 +67,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 &TrimSettings::default(),
             )?;
             let flight = FlightCondition { speed_mps: speed, density_kg_m3: rho, pitch_rad: t.pitch_rad };
-            let mut sim = AeroelasticSimulation::new(
-                &model,
-                &t.equilibrium.state,
+            let setup = ManoeuvreSetup {
+                model: &model,
+                equilibrium: t.equilibrium.state.clone(),
                 flight,
                 uvlm,
-                DynamicCouplingSettings::default(),
-                dt,
-                rows,
-            )?;
-            let lift0 = sim.record().force_g.z;
-            let mut recs = vec![sim.record()];
-            for _ in 0..(duration / dt).round() as usize {
-                match sim.step(&input)? {
-                    StepStatus::Converged => recs.push(sim.record()),
-                    StepStatus::Diverged(why) => {
-                        println!("  diverged: {why}");
-                        break;
-                    }
-                }
+                coupling: DynamicCouplingSettings::default(),
+                dt_s: dt,
+                wake_rows: rows,
+                steps: (duration / dt).round() as usize,
+            };
+            let run = simulate(&setup, &input, None)?;
+            if !run.completed() {
+                println!("  {:?}", run.end);
             }
+            let recs = &run.records;
+            let lift0 = recs[0].force_g.z;
             let peak = recs.iter().max_by(|a, b| a.force_g.x.abs().total_cmp(&b.force_g.x.abs())).unwrap();
             let window: Vec<_> = recs.iter().filter(|r| r.t_s >= 4.5).collect();
-            let n = window.len() as f64;
-            let (mt, mf) = (
-                window.iter().map(|r| r.t_s).sum::<f64>() / n,
-                window.iter().map(|r| r.force_g.x.abs()).sum::<f64>() / n,
-            );
-            let slope = window.iter().map(|r| (r.t_s - mt) * (r.force_g.x.abs() - mf)).sum::<f64>()
-                / window.iter().map(|r| (r.t_s - mt).powi(2)).sum::<f64>();
+            let (tw, fw): (Vec<f64>, Vec<f64>) = window.iter().map(|r| (r.t_s, r.force_g.x.abs())).unzip();
+            let slope = slope(&tw, &fw).unwrap_or(f64::NAN);
             let max_roll = recs.iter().map(|r| r.roll_rad.to_degrees()).fold(f64::MIN, f64::max);
             println!(
                 "{sigma:5.1} {sideslip:8}  {:10.4}  {:8.2}  {:16.2}  {:12.2}  {:22.3}  {:6.1}",
