@@ -19,7 +19,7 @@
 //!   new optimisation at the final cost (1e-9) that the SQP does not raise.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 use flexwing::lake::Table;
 use flexwing::lake::read::{collect, scan};
@@ -54,6 +54,24 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// The built binary with `args`, outside any shard environment.
+fn flexwing(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .output()
+        .unwrap()
+}
+
+/// `flexwing validate` on `text` written to `file`: exit code 2, stderr and stdout.
+fn invalid(file: &Path, text: &str) -> String {
+    std::fs::write(file, text).unwrap();
+    let out = flexwing(&["validate", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout)
+}
+
 fn column(df: &DataFrame, c: &str) -> Vec<f64> {
     let s = df.column(c).unwrap().cast(&DataType::Float64).unwrap();
     let ca = s.f64().unwrap().clone();
@@ -74,12 +92,7 @@ fn optimal_roll_lowers_the_cost_within_the_limits() {
     let file = dir.join("study.yaml");
     std::fs::write(&file, STUDY).unwrap();
     let lake = dir.join("lake");
-    let out = Command::new(BIN)
-        .args(["run", file.to_str().unwrap(), "--out", lake.to_str().unwrap(), "--jobs", "1"])
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("JOB_COMPLETION_INDEX")
-        .output()
-        .unwrap();
+    let out = flexwing(&["run", file.to_str().unwrap(), "--out", lake.to_str().unwrap(), "--jobs", "1"]);
     let runs = collect(scan(&lake, Table::Runs).unwrap()).unwrap();
     let status = runs.column("status").unwrap().str().unwrap().get(0).unwrap().to_owned();
     assert!(
@@ -168,10 +181,8 @@ fn optimal_roll_lowers_the_cost_within_the_limits() {
     let rerun_file = dir.join("rerun.yaml");
     std::fs::write(&rerun_file, &rerun).unwrap();
     let rerun_lake = dir.join("rerun_lake");
-    let out = Command::new(BIN)
-        .args(["run", rerun_file.to_str().unwrap(), "--out", rerun_lake.to_str().unwrap(), "--quiet"])
-        .output()
-        .unwrap();
+    let out =
+        flexwing(&["run", rerun_file.to_str().unwrap(), "--out", rerun_lake.to_str().unwrap(), "--quiet"]);
     assert!(out.status.success(), "{rerun}\n{}", String::from_utf8_lossy(&out.stderr));
     let ts2 =
         collect(scan(&rerun_lake, Table::Timeseries).unwrap().sort(["step"], Default::default())).unwrap();
@@ -190,18 +201,15 @@ fn optimal_roll_lowers_the_cost_within_the_limits() {
     let warm_file = dir.join("warm.yaml");
     std::fs::write(&warm_file, &warm).unwrap();
     let warm_lake = dir.join("warm_lake");
-    let out = Command::new(BIN)
-        .args([
-            "run",
-            warm_file.to_str().unwrap(),
-            "--out",
-            warm_lake.to_str().unwrap(),
-            "--quiet",
-            "--jobs",
-            "1",
-        ])
-        .output()
-        .unwrap();
+    let out = flexwing(&[
+        "run",
+        warm_file.to_str().unwrap(),
+        "--out",
+        warm_lake.to_str().unwrap(),
+        "--quiet",
+        "--jobs",
+        "1",
+    ]);
     assert!(out.status.success(), "{warm}\n{}", String::from_utf8_lossy(&out.stderr));
     let it2 =
         collect(scan(&warm_lake, Table::Iterates).unwrap().sort(["iteration"], Default::default())).unwrap();
@@ -214,27 +222,17 @@ fn optimal_roll_lowers_the_cost_within_the_limits() {
 #[test]
 fn invalid_optimal_blocks_name_file_line_and_field() {
     let dir = scratch("invalid");
-    let file = dir.join("bad.yaml");
-    std::fs::write(
-        &file,
+    let text = invalid(
+        &dir.join("bad.yaml"),
         "study: bad\nkind: optimal_control\nwing: {}\nsimulation: { duration_s: 7.0 }\noptimal:\n  \
          t_v_fraction: 0.75\n  t_v_s: 3.0\n  t_s_s: 5.0\n  spline_order: 7\n  gradient: { step: 2.0 }\n  \
          initial_guess: { aileron_deg: [[0.0, 0.0], [1.0, 45.0]] }\n",
-    )
-    .unwrap();
-    let out = Command::new(BIN).args(["validate", file.to_str().unwrap()]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let text = String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
-    let coefficients = dir.join("bad_coefficients.yaml");
-    std::fs::write(
-        &coefficients,
+    );
+    let text2 = invalid(
+        &dir.join("bad_coefficients.yaml"),
         "study: bad\nkind: optimal_control\nwing: {}\noptimal:\n  control_points: 4\n  \
          initial_guess: { coefficients_deg: [1.0, 2.0, 40.0] }\n",
-    )
-    .unwrap();
-    let out = Command::new(BIN).args(["validate", coefficients.to_str().unwrap()]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let text2 = String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    );
     for expected in [
         "bad_coefficients.yaml:6:38: optimal.initial_guess.coefficients_deg: expected N_c = control_points + spline_order - 1 = 6 coefficients, found 3",
         "bad_coefficients.yaml:6:39: optimal.initial_guess.coefficients_deg[0]: expected 0 (the deflection starts at zero), found 1",

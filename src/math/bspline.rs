@@ -76,7 +76,13 @@ impl BSplineBasis {
 
     /// Number of basis functions N_c = N_τ + p − 1.
     pub fn n_basis(&self) -> usize {
-        self.n_points + self.degree - 1
+        Self::basis_count(self.degree, self.n_points)
+    }
+
+    /// N_c = N_τ + p − 1 for degree p and N_τ = `n_points` without building the basis (to check
+    /// a coefficient list against settings that may be invalid: 0 when both are 0).
+    pub fn basis_count(degree: usize, n_points: usize) -> usize {
+        (n_points + degree).saturating_sub(1)
     }
 
     /// Horizon T (s).

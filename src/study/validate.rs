@@ -434,7 +434,7 @@ fn optimal(is: &mut Issues, at: &FieldPath, o: &OptimalSpec, duration_s: f64) {
     }
     if let InitialGuess::Coefficients(GuessCoefficients { coefficients_deg: u }) = &o.initial_guess {
         let path = at.key("initial_guess").key("coefficients_deg");
-        let n_c = (o.control_points + o.spline_order).saturating_sub(1);
+        let n_c = crate::math::bspline::BSplineBasis::basis_count(o.spline_order, o.control_points);
         if u.len() != n_c {
             is.push(
                 path.clone(),
