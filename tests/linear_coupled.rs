@@ -159,7 +159,7 @@ fn roots_of_the_characteristic_equation_are_eigenvalues_of_the_step() {
     let characteristic = Characteristic::new(&lin);
     let none = DVector::zeros(case.model.lattice.control_surfaces.len());
     for (s0, q0) in structural_guesses(&lin, &case.model.beam, &sim.beam, 4).unwrap() {
-        let root = characteristic.root_near(s0, &q0, 1e-8, 40).unwrap();
+        let root = characteristic.root_near(s0, &ch_start(&characteristic, &q0), 1e-8, 40).unwrap();
         let [re, im] = characteristic.states(&root);
         let (re1, im1) = (lin.step(&re, &none, &none).0, lin.step(&im, &none, &none).0);
         let z = root.z;
@@ -202,4 +202,9 @@ fn derivative_of_the_characteristic_matrix_matches_central_differences() {
         eprintln!("T'(z), block {name}: relative error {err:.1e}");
         assert!(err < 1e-6, "{name}: {err:e}");
     }
+}
+
+/// The start vector of a real beam shape.
+fn ch_start(ch: &Characteristic, q: &nalgebra::DVector<f64>) -> nalgebra::DVector<nalgebra::Complex<f64>> {
+    ch.beam_start(&q.map(|v| nalgebra::Complex::new(v, 0.0)))
 }

@@ -19,6 +19,7 @@ const FD_STEP: f64 = 1e-5;
 /// linearisation is exact for any δ.
 const CORE_RADIUS_M: f64 = 1e-2;
 
+use flexwing::linear::WakeGeometry::Convected;
 use flexwing::linear::{NonPenetration, StationLoads, linearise_non_penetration, linearise_station_loads};
 use flexwing::uvlm::{
     ControlSurfaceSpec, Inputs, Lattice, RigidWing, Section, UvlmSettings, UvlmState, UvlmWorkspace,
@@ -177,8 +178,10 @@ fn chained(
 
 fn linearised(case: &Case) -> (NonPenetration, StationLoads) {
     let inputs = case.equilibrium.inputs();
-    let np = linearise_non_penetration(&case.lattice, &case.state, &inputs, &case.settings).unwrap();
-    let loads = linearise_station_loads(&case.lattice, &case.state, &inputs, &case.settings).unwrap();
+    let np =
+        linearise_non_penetration(&case.lattice, &case.state, &inputs, &case.settings, Convected).unwrap();
+    let loads =
+        linearise_station_loads(&case.lattice, &case.state, &inputs, &case.settings, Convected).unwrap();
     (np, loads)
 }
 
@@ -434,4 +437,31 @@ fn transfer_loads_match_the_beam_residual() {
     let err = (&without - &with - &q).norm() / q.norm();
     eprintln!("Q = P L against the beam residual: relative error {err:.2e}");
     assert!(err < 1e-12, "{err:e}");
+}
+
+/// With a frozen wake geometry the blocks are those of the convected linearisation without
+/// the wake-geometry columns (the cheaper kernels used for fixed segments: 1e-12 relative).
+#[test]
+fn frozen_wake_blocks_equal_the_convected_ones() {
+    let case = case();
+    let inputs = case.equilibrium.inputs();
+    let (np, loads) = linearised(&case);
+    let frozen = flexwing::linear::WakeGeometry::Frozen;
+    let np_f =
+        linearise_non_penetration(&case.lattice, &case.state, &inputs, &case.settings, frozen).unwrap();
+    let loads_f =
+        linearise_station_loads(&case.lattice, &case.state, &inputs, &case.settings, frozen).unwrap();
+    let rel = |a: &DMatrix<f64>, b: &DMatrix<f64>| (a - b).norm() / a.norm();
+    let errors = [
+        ("R_ζ", rel(&np.surface, &np_f.surface)),
+        ("R_ζ̇", rel(&np.surface_velocity, &np_f.surface_velocity)),
+        ("A_w", rel(&np.wake_aic, &np_f.wake_aic)),
+        ("L_ζ", rel(&loads.surface, &loads_f.surface)),
+        ("L_Γ", rel(&loads.bound, &loads_f.bound)),
+        ("L_Γw", rel(&loads.wake, &loads_f.wake)),
+        ("L_x", rel(&loads.reference_points, &loads_f.reference_points)),
+    ];
+    eprintln!("frozen against convected: {errors:?}");
+    assert_eq!((np_f.wake_geometry.ncols(), loads_f.wake_geometry.ncols()), (0, 0));
+    assert!(errors.iter().all(|(_, e)| *e < 1e-12), "{errors:?}");
 }

@@ -40,14 +40,7 @@ use crate::beam::element::BodyKinematics;
 use crate::beam::{BeamState, BodyDofs, NewmarkSettings, NodalLoad};
 use crate::uvlm::{Inputs, UvlmSettings, UvlmState};
 
-/// How the wake's geometry behind its first row enters the linear model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum WakeGeometry {
-    /// Kept at the equilibrium's shape (no wake-geometry states' influence).
-    Frozen,
-    /// Convected from the trailing edge's past positions, as the nonlinear prescribed wake.
-    Convected,
-}
+pub use super::WakeGeometry;
 
 /// The linearised coupled step.
 pub struct LinearAeroelastic {
@@ -70,6 +63,9 @@ pub(super) struct Sizes {
     pub(super) columns: usize,
     /// Wake rows.
     pub(super) wake_rows: usize,
+    /// Wake vertex rows that are states: `wake_rows` with a convected wake geometry, 0
+    /// with a frozen one.
+    pub(super) geometry_rows: usize,
     /// Vertex columns C + 1.
     pub(super) vertex_columns: usize,
     /// Control surfaces.
@@ -114,7 +110,8 @@ pub struct LinearState {
     pub gamma_previous: DVector<f64>,
     /// Wake ring circulations, `r C + j` (m²/s).
     pub wake: DVector<f64>,
-    /// Wake vertices of grid rows `M + 1 …`, `3 (r (C + 1) + c) + d` (m).
+    /// Wake vertices of grid rows `M + 1 …`, `3 (r (C + 1) + c) + d` (m); empty with a
+    /// frozen wake geometry.
     pub wake_geometry: DVector<f64>,
     /// The deflections of the last step (rad).
     pub deflection: DVector<f64>,
@@ -156,8 +153,8 @@ impl LinearAeroelastic {
                 "the coupled linearisation needs a clamped wing (cantilever)".into(),
             ));
         }
-        let np = linearise_non_penetration(lat, eq.uvlm, eq.inputs, eq.uvlm_settings)?;
-        let loads = linearise_station_loads(lat, eq.uvlm, eq.inputs, eq.uvlm_settings)?;
+        let np = linearise_non_penetration(lat, eq.uvlm, eq.inputs, eq.uvlm_settings, eq.wake)?;
+        let loads = linearise_station_loads(lat, eq.uvlm, eq.inputs, eq.uvlm_settings, eq.wake)?;
         let (k, c, m, dofs) = tangent_matrices(model, eq.beam, eq.loads)?;
         let transfer = linearise_transfer(model, eq.beam, &dofs);
         let dt = eq.inputs.dt;
@@ -166,18 +163,17 @@ impl LinearAeroelastic {
             n: lat.n_active(),
             columns: lat.n_panel_columns(),
             wake_rows: eq.uvlm.n_wake,
+            geometry_rows: if eq.wake == WakeGeometry::Convected { eq.uvlm.n_wake } else { 0 },
             vertex_columns: lat.columns.len(),
             surfaces: lat.control_surfaces.len(),
             q: dofs.structural,
         };
         let (te_surface, te_beta) = trailing_edge_ring(lat, eq.inputs.surface);
-        let convected = eq.wake == WakeGeometry::Convected;
-        let keep = |block: DMatrix<f64>| if convected { block } else { block * 0.0 };
         let blocks = Blocks {
             aic: np.aic,
             m,
-            r_wake_geometry: keep(np.wake_geometry),
-            l_wake_geometry: keep(loads.wake_geometry),
+            r_wake_geometry: np.wake_geometry,
+            l_wake_geometry: loads.wake_geometry,
             te_q: &te_surface * &transfer.surface,
             te_beta,
             g_q: &np.surface * &transfer.surface,
@@ -233,7 +229,7 @@ impl LinearAeroelastic {
             gamma: z(s.n),
             gamma_previous: z(s.n),
             wake: z(s.wake_rows * s.columns),
-            wake_geometry: z(3 * s.wake_rows * s.vertex_columns),
+            wake_geometry: z(3 * s.geometry_rows * s.vertex_columns),
             deflection: z(s.surfaces),
             q: z(s.q),
             qd: z(s.q),
@@ -297,11 +293,14 @@ impl LinearAeroelastic {
     }
 
     /// The wake vertices after convection: row 0 (grid row M + 1) the trailing-edge ring row
-    /// of the old state, row r the old row r − 1.
+    /// of the old state, row r the old row r − 1 (none with a frozen wake geometry).
     fn convect(&self, x: &LinearState) -> DVector<f64> {
         let row = 3 * self.sizes.vertex_columns;
-        let rows = self.sizes.wake_rows;
+        let rows = self.sizes.geometry_rows;
         let mut out = DVector::zeros(rows * row);
+        if rows == 0 {
+            return out;
+        }
         let te = &self.blocks.te_q * &x.q + &self.blocks.te_beta * &x.deflection;
         out.rows_mut(0, row).copy_from(&te);
         if rows > 1 {

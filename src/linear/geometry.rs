@@ -11,7 +11,7 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-use super::LinearError;
+use super::{LinearError, WakeGeometry};
 use crate::uvlm::control_surface::hinge_point_and_axis;
 use crate::uvlm::edges::{AdjacentRings, for_each_edge};
 use crate::uvlm::panels::{BoundGeometry, VertexGrid};
@@ -47,16 +47,20 @@ pub struct Frozen {
     /// rows `M + 1 …`, which a prescribed wake convects from the trailing edge's past
     /// positions.
     pub vertices: usize,
+    /// Vertices whose derivatives are wanted: `vertices` with a convected wake geometry,
+    /// `movable` with a frozen one.
+    pub derived: usize,
 }
 
 impl Frozen {
     /// The lattice of `inputs` (undeflected, no gust) with the wake and circulations of
-    /// `state`.
+    /// `state`; derivatives with respect to the wake vertices only when `wake` is convected.
     pub fn new(
         lat: &Lattice,
         state: &UvlmState,
         inputs: &Inputs<'_>,
         settings: &UvlmSettings,
+        wake: WakeGeometry,
     ) -> Result<Self, LinearError> {
         inputs.check(lat)?;
         settings.validate()?;
@@ -73,7 +77,8 @@ impl Frozen {
         });
         let movable = (lat.m + 1) * grid.cols;
         let vertices = (lat.m + 1 + state.n_wake) * grid.cols;
-        Ok(Self { geo, grid, edges, movable, vertices })
+        let derived = if wake == WakeGeometry::Convected { vertices } else { movable };
+        Ok(Self { geo, grid, edges, movable, vertices, derived })
     }
 
     /// Grid vertex `k` (flat index, m).

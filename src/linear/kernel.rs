@@ -85,6 +85,45 @@ pub fn segment_jacobian(
     }
 }
 
+/// Velocity (m/s) induced at `p` by the segment `a → b` and its gradient `∂v/∂p` (1/s)
+/// alone, for segments whose ends do not move (arguments as [`segment_jacobian`]). Moving
+/// p moves `r1` and `r2` together and keeps `r0`, so with `f = num/den`
+///
+/// ```text
+/// ∂c/∂p = [r0×],   ∂num/∂p = g ((|r2| − |r1|) r0 + (r0·r1) r2/|r2| − (r0·r2) r1/|r1|)ᵀ,
+/// ∂den/∂p = (|r2| r1/|r1| + |r1| r2/|r2|)ᵀ (|c|² + δ²|r0|²) + 2 |r1| |r2| cᵀ [r0×],
+/// ∂v/∂p = f [r0×] + c (∂num/∂p − f ∂den/∂p)/den,
+/// ```
+///
+/// written out by hand (the kernel's cheapest exact gradient; checked against the
+/// dual-number Jacobian in the tests).
+pub fn segment_gradient(
+    p: &Vector3<f64>,
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    g: f64,
+    delta2: f64,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let (r1, r2) = (p - a, p - b);
+    if r1.norm_squared() == 0.0 || r2.norm_squared() == 0.0 || a == b {
+        return (Vector3::zeros(), Matrix3::zeros());
+    }
+    let r0 = r1 - r2;
+    let c = r1.cross(&r2);
+    let (n1, n2) = (r1.norm(), r2.norm());
+    let (u1, u2) = (r1 / n1, r2 / n2);
+    let (d1, d2) = (r0.dot(&r1), r0.dot(&r2));
+    let num = (d1 * n2 - d2 * n1) * g;
+    let core = c.norm_squared() + r0.norm_squared() * delta2;
+    let den = n1 * n2 * core + TINY;
+    let f = num / den;
+    let r0x = r0.cross_matrix();
+    let d_num = (r0 * (n2 - n1) + u2 * d1 - u1 * d2) * g;
+    let d_den = (u1 * n2 + u2 * n1) * core + r0x.transpose() * c * (2.0 * n1 * n2);
+    let d_f = (d_num - d_den * f) / den;
+    (c * f, r0x * f + c * d_f.transpose())
+}
+
 /// A segment of zero length (the spanwise edges of a control surface's sliver column at
 /// β = 0) induces nothing, but opening it does: for `b − a = dl` small the kernel tends to
 /// `v = g (dl × r)/|r|³` with `r = p − a` (the core changes this by a factor
@@ -131,6 +170,20 @@ mod tests {
                 assert!(err < 1e-7, "block {which}, column {k}: {err:e}");
             }
         }
+    }
+
+    /// The three-slot gradient equals the six-slot Jacobian's `∂v/∂p` and velocity
+    /// (round-off, 1e-13 relative).
+    #[test]
+    fn gradient_alone_matches_the_full_jacobian() {
+        let (a, b) = (Vector3::new(0.1, -0.3, 0.05), Vector3::new(0.9, 0.4, -0.1));
+        let p = Vector3::new(0.35, 0.2, 0.45);
+        let (g, d2) = (1.3 * FRAC_1_4PI, 1e-4);
+        let j = segment_jacobian(&p, &a, &b, g, d2);
+        let (v, grad) = segment_gradient(&p, &a, &b, g, d2);
+        assert!((v - j.velocity).norm() <= 1e-14 * v.norm());
+        let err = (grad - j.d_target()).norm() / grad.norm();
+        assert!(err < 1e-13, "{err:e}");
     }
 
     /// Opening a zero-length segment: the Jacobian's end block against central differences

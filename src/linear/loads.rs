@@ -23,14 +23,14 @@
 //! the two coincident edges of the sliver column do not see each other, as in the
 //! nonlinear forces.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, Matrix3, RowVector3, Vector3};
 use rayon::prelude::*;
 
-use super::LinearError;
 use super::geometry::{
     Frozen, add_block, deflection_columns, expanded_to_stations, panel_corners, ring_to_surface,
 };
-use super::kernel::segment_jacobian;
+use super::kernel::{segment_gradient, segment_jacobian};
+use super::{LinearError, WakeGeometry};
 use crate::uvlm::biot_savart::FRAC_1_4PI;
 use crate::uvlm::forces::{AdjacentRing, for_each_adjacent_ring, for_each_bound_edge};
 use crate::uvlm::{Inputs, Lattice, UvlmSettings, UvlmState};
@@ -79,10 +79,13 @@ struct Edge {
     circulation: f64,
 }
 
-/// What the edges' pass over the segments accumulates besides the edges themselves: the
-/// load derivatives through the induced velocity at the midpoints, with respect to every
-/// grid vertex (the segments' ends, `−ρ Γ_e [l×] ∂V_ind/∂r`) and every ring circulation
-/// (`ρ Γ_e U_q × l`, `U_q` the velocity of ring q with unit circulation), half to each end.
+/// What the edges' pass over the segments gives besides the edges themselves: the load
+/// derivatives through the induced velocity at the midpoints, with respect to every grid
+/// vertex whose derivative is wanted (the segments' ends) and every ring circulation.
+/// Edge e's force depends on its midpoint velocity through `δf_e = −ρ Γ_e [l_e×] δV`,
+/// half to each end; with `D` the stacked velocity Jacobians of the edges (`3E × 3 V`) and
+/// `U` their unit-ring velocities (`3E × rings`), the blocks are `B D` and `B U`, B the
+/// station rows of `−½ ρ Γ_e [l_e×]` and of its moment about the station's point.
 struct Induced {
     vertices: DMatrix<f64>,
     rings: DMatrix<f64>,
@@ -90,13 +93,15 @@ struct Induced {
 
 /// Linearise the station loads about the equilibrium `inputs` (undeflected, no gust) with
 /// the circulations and wake of `state` (dΓ/dt = 0 there, e.g. [`UvlmState::from_steady`]).
+/// With a frozen `wake`, `wake_geometry` has no columns.
 pub fn linearise_station_loads(
     lat: &Lattice,
     state: &UvlmState,
     inputs: &Inputs<'_>,
     settings: &UvlmSettings,
+    wake: WakeGeometry,
 ) -> Result<StationLoads, LinearError> {
-    let frozen = Frozen::new(lat, state, inputs, settings)?;
+    let frozen = Frozen::new(lat, state, inputs, settings, wake)?;
     let arms = moment_arms(lat, &frozen, inputs.reference_points);
     let (edges, induced) = bound_edges(lat, state, &frozen, inputs, settings, &arms);
     let mut acc = Accumulator::new(lat, state, &frozen, arms);
@@ -142,70 +147,123 @@ fn bound_edges(
     settings: &UvlmSettings,
     arms: &[(usize, Matrix3<f64>)],
 ) -> (Vec<Edge>, Induced) {
-    let (m, nc, nvc) = (lat.m, lat.n_panel_columns(), lat.columns.len());
+    let (m, nc) = (lat.m, lat.n_panel_columns());
     let mut topology = Vec::new();
     for_each_bound_edge(m, nc, |i0, c0, i1, c1| topology.push((i0, c0, i1, c1)));
-    let delta2 = settings.core_radius_m * settings.core_radius_m;
-    let air_gradient = -inputs.frame_angular_velocity.cross_matrix();
-    let geo = &frozen.geo;
-    let rho = settings.rho_kg_m3;
-    let edge = |acc: &mut Induced, &(i0, c0, i1, c1): &(usize, usize, usize, usize)| {
-        let ends = [i0 * nvc + c0, i1 * nvc + c1];
-        let (a, b) = (geo.ring[ends[0]], geo.ring[ends[1]]);
-        let (mid, length) = ((a + b) * 0.5, b - a);
-        let partner = sliver_partner(lat, (i0, c0, i1, c1));
-        let mut circulation = 0.0;
-        for_each_adjacent_ring(m, nc, (i0, c0, i1, c1), |ring, _, w| {
-            circulation += w * ring_circulation(lat, state, ring);
-        });
-        let to_force = length.cross_matrix() * (-rho * circulation);
-        let mut induced = Vector3::zeros();
-        let mut gradient = air_gradient;
-        for seg in frozen.edges.iter().filter(|s| partner != Some(s.ends)) {
-            let [ia, ib] = seg.ends;
-            let unit = segment_jacobian(&mid, &frozen.vertex(ia), &frozen.vertex(ib), FRAC_1_4PI, delta2);
-            induced += unit.velocity * seg.net;
-            gradient += unit.d_target() * seg.net;
-            if circulation == 0.0 {
-                continue;
-            }
-            if seg.net != 0.0 {
-                for (k, d) in [(ia, unit.d_start()), (ib, unit.d_end())] {
-                    Accumulator::to_ends(arms, &mut acc.vertices, ends, 3 * k, &(to_force * d * seg.net));
-                }
-            }
-            let df = unit.velocity.cross(&length) * (rho * circulation * 0.5);
-            for (ring, sign) in seg.rings.into_iter().flatten() {
-                for k in ends {
-                    Accumulator::to_vertex(arms, &mut acc.rings, k, ring, &(df * sign));
+    let rings = (lat.m + state.n_wake) * nc;
+    let field =
+        |t: &(usize, usize, usize, usize)| edge_field(lat, state, frozen, inputs, settings, rings, *t);
+    let fields: Vec<(Edge, Option<EdgeSensitivity>)> = if settings.parallel {
+        topology.par_iter().map(field).collect()
+    } else {
+        topology.iter().map(field).collect()
+    };
+    let rows = 6 * lat.n_stations;
+    // Transposed while accumulating, so that each load row is a contiguous column.
+    let mut vertices = DMatrix::zeros(3 * frozen.derived, rows);
+    let mut ring_columns = DMatrix::zeros(rings, rows);
+    let mut edges = Vec::with_capacity(fields.len());
+    for (edge, sensitivity) in fields {
+        if let Some(sens) = sensitivity {
+            let to_force = edge.length.cross_matrix() * (-0.5 * settings.rho_kg_m3 * edge.circulation);
+            for v in edge.ends {
+                let (j, arm) = &arms[v];
+                let to_moment = arm * to_force;
+                for d in 0..3 {
+                    let (f, mo) = (to_force.row(d).into_owned(), to_moment.row(d).into_owned());
+                    add_rows(&mut vertices, [6 * j + d, 6 * j + 3 + d], [&f, &mo], &sens.vertices);
+                    add_rows(&mut ring_columns, [6 * j + d, 6 * j + 3 + d], [&f, &mo], &sens.rings);
                 }
             }
         }
-        let body = (geo.ring_vel[ends[0]] + geo.ring_vel[ends[1]]) * 0.5;
-        let velocity = inputs.air_no_gust(&mid) + induced - body;
-        Edge { ends, topology: (i0, c0, i1, c1), length, velocity, gradient, circulation }
-    };
-    let rows = 6 * lat.n_stations;
-    let rings = (lat.m + state.n_wake) * nc;
-    let zero = || {
-        let acc = Induced {
-            vertices: DMatrix::zeros(rows, 3 * frozen.vertices),
-            rings: DMatrix::zeros(rows, rings),
-        };
-        (Vec::new(), acc)
-    };
-    let visit = |(mut list, mut acc): (Vec<Edge>, Induced), t: &(usize, usize, usize, usize)| {
-        list.push(edge(&mut acc, t));
-        (list, acc)
-    };
-    if settings.parallel {
-        topology.par_iter().fold(zero, visit).reduce(zero, |(mut a, ia), (b, ib)| {
-            a.extend(b);
-            (a, Induced { vertices: ia.vertices + ib.vertices, rings: ia.rings + ib.rings })
-        })
-    } else {
-        topology.iter().fold(zero(), visit)
+        edges.push(edge);
     }
+    (edges, Induced { vertices: vertices.transpose(), rings: ring_columns.transpose() })
+}
+
+/// Load rows `rows = [force, moment]` (columns of the transposed block `mat`) gain
+/// `Σ_k f_k x_k` and `Σ_k m_k x_k` for the three rows `x` (the station rows of `B` times
+/// `D` or `U`, see [`Induced`]).
+fn add_rows(mat: &mut DMatrix<f64>, rows: [usize; 2], [f, m]: [&RowVector3<f64>; 2], x: &[Vec<f64>; 3]) {
+    let len = mat.nrows();
+    let data = mat.as_mut_slice();
+    for (row, w) in rows.into_iter().zip([f, m]) {
+        let out = &mut data[row * len..(row + 1) * len];
+        for (((o, x0), x1), x2) in out.iter_mut().zip(&x[0][..len]).zip(&x[1][..len]).zip(&x[2][..len]) {
+            *o += w[0] * x0 + w[1] * x1 + w[2] * x2;
+        }
+    }
+}
+
+/// How the induced velocity at an edge midpoint changes: rows `d` of `∂V_ind/∂r` for every
+/// derived vertex (`3 r + c`) and of the unit-circulation velocity of every ring.
+struct EdgeSensitivity {
+    vertices: [Vec<f64>; 3],
+    rings: [Vec<f64>; 3],
+}
+
+/// One bound edge `t = (i0, c0, i1, c1)`: its field at the midpoint and, when it carries
+/// circulation, its [`EdgeSensitivity`] over `rings` ring columns.
+fn edge_field(
+    lat: &Lattice,
+    state: &UvlmState,
+    frozen: &Frozen,
+    inputs: &Inputs<'_>,
+    settings: &UvlmSettings,
+    rings: usize,
+    (i0, c0, i1, c1): (usize, usize, usize, usize),
+) -> (Edge, Option<EdgeSensitivity>) {
+    let (m, nc, nvc) = (lat.m, lat.n_panel_columns(), lat.columns.len());
+    let delta2 = settings.core_radius_m * settings.core_radius_m;
+    let geo = &frozen.geo;
+    let ends = [i0 * nvc + c0, i1 * nvc + c1];
+    let (a, b) = (geo.ring[ends[0]], geo.ring[ends[1]]);
+    let (mid, length) = ((a + b) * 0.5, b - a);
+    let partner = sliver_partner(lat, (i0, c0, i1, c1));
+    let mut circulation = 0.0;
+    for_each_adjacent_ring(m, nc, (i0, c0, i1, c1), |ring, _, w| {
+        circulation += w * ring_circulation(lat, state, ring);
+    });
+    let mut sens = (circulation != 0.0).then(|| EdgeSensitivity {
+        vertices: std::array::from_fn(|_| vec![0.0; 3 * frozen.derived]),
+        rings: std::array::from_fn(|_| vec![0.0; rings]),
+    });
+    let mut induced = Vector3::zeros();
+    let mut gradient = -inputs.frame_angular_velocity.cross_matrix();
+    for seg in frozen.edges.iter().filter(|s| partner != Some(s.ends)) {
+        let [ia, ib] = seg.ends;
+        let (a, b) = (frozen.vertex(ia), frozen.vertex(ib));
+        let moving_ends = sens.is_some() && seg.net != 0.0 && ia.min(ib) < frozen.derived;
+        let unit_velocity = if moving_ends {
+            let unit = segment_jacobian(&mid, &a, &b, FRAC_1_4PI, delta2);
+            gradient += unit.d_target() * seg.net;
+            let sens = sens.as_mut().expect("moving ends need the sensitivity");
+            for (k, jac) in [(ia, unit.d_start()), (ib, unit.d_end())] {
+                if k < frozen.derived {
+                    for (d, row) in sens.vertices.iter_mut().enumerate() {
+                        for c in 0..3 {
+                            row[3 * k + c] += jac[(d, c)] * seg.net;
+                        }
+                    }
+                }
+            }
+            unit.velocity
+        } else {
+            let (unit, unit_gradient) = segment_gradient(&mid, &a, &b, FRAC_1_4PI, delta2);
+            gradient += unit_gradient * seg.net;
+            unit
+        };
+        induced += unit_velocity * seg.net;
+        let Some(sens) = sens.as_mut() else { continue };
+        for (ring, sign) in seg.rings.into_iter().flatten() {
+            for (d, row) in sens.rings.iter_mut().enumerate() {
+                row[ring] += unit_velocity[d] * sign;
+            }
+        }
+    }
+    let body = (geo.ring_vel[ends[0]] + geo.ring_vel[ends[1]]) * 0.5;
+    let velocity = inputs.air_no_gust(&mid) + induced - body;
+    (Edge { ends, topology: (i0, c0, i1, c1), length, velocity, gradient, circulation }, sens)
 }
 
 /// The circulation of an adjacent ring at the equilibrium (m²/s).

@@ -29,6 +29,17 @@ pub mod transfer;
 pub use loads::{StationLoads, linearise_station_loads};
 pub use non_penetration::{NonPenetration, linearise_non_penetration};
 
+/// How the wake's geometry behind its first row enters the linear model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WakeGeometry {
+    /// Kept at the equilibrium's shape: the usual frozen-wake model. The derivatives with
+    /// respect to the wake vertices are not computed (their blocks have no columns), which
+    /// makes the linearisation several times cheaper.
+    Frozen,
+    /// Convected from the trailing edge's past positions, as the nonlinear prescribed wake.
+    Convected,
+}
+
 /// Errors of the linearisation.
 #[derive(Debug, thiserror::Error)]
 pub enum LinearError {

@@ -27,12 +27,12 @@
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::LinearError;
 use super::geometry::{
     COLLOCATION_WEIGHTS, Frozen, deflection_columns, expanded_to_stations, normal_vector_blocks,
     panel_corners, ring_to_surface,
 };
-use super::kernel::segment_jacobian;
+use super::kernel::{segment_gradient, segment_jacobian};
+use super::{LinearError, WakeGeometry};
 use crate::uvlm::aic::assemble;
 use crate::uvlm::biot_savart::{FRAC_1_4PI, Targets, normal_influence};
 use crate::uvlm::{Inputs, Lattice, UvlmSettings, UvlmState};
@@ -64,20 +64,22 @@ pub struct NonPenetration {
 
 /// Linearise the non-penetration condition about the equilibrium `inputs` (undeflected
 /// surfaces, no gust) with the circulations and wake of `state` (its grid rows `M + 1 …`
-/// and ring circulations; e.g. [`UvlmState::from_steady`]).
+/// and ring circulations; e.g. [`UvlmState::from_steady`]). With a frozen `wake`,
+/// `wake_geometry` has no columns.
 pub fn linearise_non_penetration(
     lat: &Lattice,
     state: &UvlmState,
     inputs: &Inputs<'_>,
     settings: &UvlmSettings,
+    wake: WakeGeometry,
 ) -> Result<NonPenetration, LinearError> {
-    let frozen = Frozen::new(lat, state, inputs, settings)?;
+    let frozen = Frozen::new(lat, state, inputs, settings, wake)?;
     let n = lat.n_active();
     let mut a = vec![0.0; n * n];
     assemble(lat, &frozen.geo, &frozen.grid, lat.m, settings.core_radius_m, settings.parallel, &mut a);
     let fields = collocation_fields(lat, &frozen, inputs, settings);
     let (d_pos, d_vel) = expanded_surface_blocks(lat, &frozen, &fields);
-    let wake_vertices = 3 * (frozen.vertices - frozen.movable);
+    let wake_vertices = 3 * (frozen.derived - frozen.movable);
     let wake_geometry =
         DMatrix::from_fn(n, wake_vertices, |u, k| fields[u].ring_vertices[3 * frozen.movable + k]);
     let (deflection, deflection_rate) = deflection_columns(lat, inputs.surface, &d_pos, &d_vel);
@@ -100,8 +102,8 @@ struct CollocationField {
     relative_velocity: Vector3<f64>,
     /// `∂(V_air + V_ind)/∂x` at the point (1/s).
     gradient: Matrix3<f64>,
-    /// `n_uᵀ ∂V_ind/∂r` for every vertex r of the grid in use, `3 r + d` (the segments'
-    /// end-point dependence, 1/s).
+    /// `n_uᵀ ∂V_ind/∂r` for every vertex r of the grid whose derivatives are wanted
+    /// ([`Frozen::derived`]), `3 r + d` (the segments' end-point dependence, 1/s).
     ring_vertices: Vec<f64>,
 }
 
@@ -120,8 +122,11 @@ fn collocation_fields(
         let (x, nrm) = (geo.colloc(u), geo.normal[u]);
         let mut induced = Vector3::zeros();
         let mut gradient = air_gradient;
-        let mut ring_vertices = vec![0.0; 3 * frozen.vertices];
+        let mut ring_vertices = vec![0.0; 3 * frozen.derived];
         let mut add = |k: usize, d: Matrix3<f64>| {
+            if k >= frozen.derived {
+                return;
+            }
             let row = nrm.transpose() * d;
             for c in 0..3 {
                 ring_vertices[3 * k + c] += row[c];
@@ -129,12 +134,18 @@ fn collocation_fields(
         };
         for seg in frozen.edges.iter().filter(|s| s.net != 0.0) {
             let [ia, ib] = seg.ends;
-            let j =
-                segment_jacobian(&x, &frozen.vertex(ia), &frozen.vertex(ib), seg.net * FRAC_1_4PI, delta2);
-            induced += j.velocity;
-            gradient += j.d_target();
-            add(ia, j.d_start());
-            add(ib, j.d_end());
+            let (a, b, g) = (frozen.vertex(ia), frozen.vertex(ib), seg.net * FRAC_1_4PI);
+            if ia.min(ib) < frozen.derived {
+                let j = segment_jacobian(&x, &a, &b, g, delta2);
+                induced += j.velocity;
+                gradient += j.d_target();
+                add(ia, j.d_start());
+                add(ib, j.d_end());
+            } else {
+                let (v, grad) = segment_gradient(&x, &a, &b, g, delta2);
+                induced += v;
+                gradient += grad;
+            }
         }
         let relative_velocity = inputs.air_no_gust(&x) + induced - geo.colloc_vel[u];
         CollocationField { relative_velocity, gradient, ring_vertices }
