@@ -30,10 +30,12 @@
 //! a symmetry plane by construction (the paper notes the hinge does not change the flutter
 //! speed).
 
+use rayon::prelude::*;
+
 use super::AeroelasticError;
 use super::control_input::NoInput;
 use super::dynamics::{AeroelasticSimulation, DynamicCouplingSettings, StepStatus};
-pub use super::flutter_settings::{FlutterSettings, MAX_SPEEDS};
+pub use super::flutter_settings::{FlutterMethod, FlutterSettings, MAX_SPEEDS};
 use super::identification::{IdentifiedRoot, PencilSettings, matrix_pencil};
 use super::model::AeroelasticModel;
 use super::statics::{FlightCondition, StaticCouplingSettings, solve_static_aeroelastic};
@@ -54,7 +56,8 @@ pub struct FlutterRoot {
     pub real: f64,
     /// Imaginary part ω ≥ 0 (rad/s).
     pub imag: f64,
-    /// Relative amplitude in the response, the largest root 1 (–).
+    /// Relative amplitude in the response, the largest root 1 (–); 1 for every root of the
+    /// eigenvalue method.
     pub amplitude: f64,
 }
 
@@ -87,6 +90,10 @@ pub struct SpeedPoint {
     pub lift_n: f64,
     /// Whether the point was added by the bisection (not a sweep speed).
     pub refinement: bool,
+    /// The eigenvalue method's critical root's beam shape: six complex values per node
+    /// (`δR` in A, then `δψ`; clamped nodes zero), scaled to 1 at its largest translation;
+    /// empty otherwise.
+    pub critical_shape: Vec<nalgebra::Complex<f64>>,
 }
 
 impl SpeedPoint {
@@ -146,6 +153,16 @@ pub fn symmetric_flutter_model(
     Ok(model)
 }
 
+/// What the next speed of a sweep starts from.
+#[derive(Debug, Clone)]
+pub struct SpeedState {
+    /// The static equilibrium (the next speed's static guess).
+    pub beam: BeamState,
+    /// The eigenvalue method's roots, one per structural start (`None` where lost), which
+    /// the next speed continues.
+    pub tracks: Vec<Option<super::flutter_eigen::TrackedRoot>>,
+}
+
 /// Everything [`analyse_speed`] needs besides the speed.
 #[derive(Debug, Clone, Copy)]
 pub struct FlutterProblem<'a> {
@@ -165,13 +182,33 @@ pub struct FlutterProblem<'a> {
     pub settings: &'a FlutterSettings,
 }
 
-/// Analyse one speed from the static guess `initial`; returns the point and its
-/// equilibrium (a guess for the next speed).
+/// Analyse one speed from `initial` (the previous speed's equilibrium and roots); returns
+/// the point and what the next speed starts from (`None` without an equilibrium).
 pub fn analyse_speed(
     problem: &FlutterProblem<'_>,
     speed_mps: f64,
-    initial: Option<&BeamState>,
-) -> Result<(SpeedPoint, Option<BeamState>), AeroelasticError> {
+    initial: Option<&SpeedState>,
+) -> Result<(SpeedPoint, Option<SpeedState>), AeroelasticError> {
+    let prepared = prepare_speed(problem, speed_mps, initial.map(|s| &s.beam))?;
+    finish_speed(problem, prepared, initial.map(|s| s.tracks.as_slice()).unwrap_or(&[]))
+}
+
+/// The part of a speed's analysis that does not need the previous speed's roots: the static
+/// equilibrium from the guess `guess`, and for the eigenvalue method the linear model.
+pub(super) struct PreparedSpeed {
+    point: SpeedPoint,
+    marching: SpeedMarching,
+    equilibrium: Option<BeamState>,
+    linear: Option<super::flutter_eigen::LinearModel>,
+}
+
+/// The static equilibrium at `speed_mps` (and the linear model about it for the eigenvalue
+/// method); a speed without equilibrium is marked `NoEquilibrium`.
+fn prepare_speed(
+    problem: &FlutterProblem<'_>,
+    speed_mps: f64,
+    guess: Option<&BeamState>,
+) -> Result<PreparedSpeed, AeroelasticError> {
     let marching = SpeedMarching::of(problem, speed_mps);
     let mut point = SpeedPoint {
         speed_mps,
@@ -180,40 +217,72 @@ pub fn analyse_speed(
         tip_deflection_m: f64::NAN,
         lift_n: f64::NAN,
         refinement: false,
+        critical_shape: vec![],
     };
     let equilibrium =
-        solve_static_aeroelastic(problem.model, &marching.flight, &marching.uvlm, problem.statics, initial)?;
+        solve_static_aeroelastic(problem.model, &marching.flight, &marching.uvlm, problem.statics, guess)?;
     if equilibrium.status != SolveStatus::Converged {
         point.status = PointStatus::NoEquilibrium(format!(
             "{:?}{}",
             equilibrium.status,
             equilibrium.message.map(|m| format!(": {m}")).unwrap_or_default()
         ));
-        return Ok((point, None));
+        return Ok(PreparedSpeed { point, marching, equilibrium: None, linear: None });
     }
-    let (model, settings) = (problem.model, problem.settings);
-    let tip = model.wing.tip_node();
-    let root = model.wing.root_node();
+    let model = problem.model;
+    let (tip, root) = (model.wing.tip_node(), model.wing.root_node());
     point.tip_deflection_m = equilibrium.state.position(tip).z - equilibrium.state.position(root).z;
     point.lift_n = equilibrium.lift_n;
-    let response = free_response(problem, &marching, &equilibrium.state)?;
-    if let Some(why) = response.truncated {
-        point.status = PointStatus::Truncated(why);
-    }
-    identify_roots(&mut point, &response.signals, marching.grid.dt_s, settings);
-    Ok((point, Some(equilibrium.state)))
+    let linear = match problem.settings.method {
+        FlutterMethod::Identification => None,
+        FlutterMethod::Eigenvalues => {
+            Some(super::flutter_eigen::LinearModel::at(problem, &marching, &equilibrium.state)?)
+        }
+    };
+    Ok(PreparedSpeed { point, marching, equilibrium: Some(equilibrium.state), linear })
+}
+
+/// The roots of a prepared speed, the eigenvalue method's tracks continued from `previous`.
+fn finish_speed(
+    problem: &FlutterProblem<'_>,
+    prepared: PreparedSpeed,
+    previous: &[Option<super::flutter_eigen::TrackedRoot>],
+) -> Result<(SpeedPoint, Option<SpeedState>), AeroelasticError> {
+    let PreparedSpeed { mut point, marching, equilibrium, linear } = prepared;
+    let Some(equilibrium) = equilibrium else { return Ok((point, None)) };
+    let settings = problem.settings;
+    let tracks = match linear {
+        None => {
+            let response = free_response(problem, &marching, &equilibrium)?;
+            if let Some(why) = response.truncated {
+                point.status = PointStatus::Truncated(why);
+            }
+            identify_roots(&mut point, &response.signals, marching.grid.dt_s, settings);
+            vec![]
+        }
+        Some(linear) => {
+            let found = linear.roots(settings, previous);
+            point.roots = found.roots;
+            point.critical_shape = found.critical_shape;
+            if point.roots.is_empty() {
+                point.status = PointStatus::NotIdentified("no eigenvalue iteration converged".into());
+            }
+            found.tracks
+        }
+    };
+    Ok((point, Some(SpeedState { beam: equilibrium, tracks })))
 }
 
 /// The discretisation of the time marching at one speed U.
-struct SpeedMarching {
+pub(super) struct SpeedMarching {
     /// The flight condition: U, the problem's density and fixed pitch.
-    flight: FlightCondition,
+    pub(super) flight: FlightCondition,
     /// The convective step Δt = c / (M U), the rows of `wake_chords` chords of wake, and
     /// the steps of `duration_s`.
-    grid: TimeGrid,
+    pub(super) grid: TimeGrid,
     /// UVLM settings: the problem's density, prescribed wake, and a steady (frozen) wake as
     /// long as the unsteady one, `rows U Δt` (m), so that the marching starts in equilibrium.
-    uvlm: UvlmSettings,
+    pub(super) uvlm: UvlmSettings,
 }
 
 impl SpeedMarching {
@@ -422,24 +491,35 @@ fn output_probes(model: &AeroelasticModel) -> Vec<usize> {
 }
 
 /// Initial velocities: the sum of the lowest `excited_modes` structural mode shapes about
-/// `state` (symmetrised over the two halves of a full-span wing, duplicates dropped), each
-/// scaled to `excitation` at its largest component.
+/// `state` ([`symmetric_modes`]), each scaled to `excitation` at its largest component.
 pub fn initial_velocities(
     model: &AeroelasticModel,
     state: &BeamState,
     settings: &FlutterSettings,
 ) -> Result<Vec<f64>, AeroelasticError> {
-    let full_span = model.wing.support == Support::Hinge;
-    let wanted = settings.excited_modes;
-    let modal = solve_modal(&model.beam, state, if full_span { 2 * wanted + 2 } else { wanted })?;
     let mut velocity = vec![0.0; state.qd.len()];
-    let mut taken: Vec<f64> = vec![];
+    for (_, shape) in symmetric_modes(model, state, settings.excited_modes)? {
+        velocity.iter_mut().zip(&shape).for_each(|(v, s)| *v += settings.excitation * s);
+    }
+    Ok(velocity)
+}
+
+/// The lowest `wanted` structural modes about `state` as `(ω (rad/s), shape)`, each shape
+/// scaled to 1 at its largest component; for a full-span wing the symmetric ones
+/// ([`symmetrise`], antisymmetric modes skipped, and a shape in the span of those taken,
+/// the symmetrised other member of a degenerate pair, dropped).
+pub(super) fn symmetric_modes(
+    model: &AeroelasticModel,
+    state: &BeamState,
+    wanted: usize,
+) -> Result<Vec<(f64, Vec<f64>)>, AeroelasticError> {
+    let full_span = model.wing.support == Support::Hinge;
+    let modal = solve_modal(&model.beam, state, if full_span { 2 * wanted + 2 } else { wanted })?;
+    let mut taken: Vec<(f64, Vec<f64>)> = vec![];
+    let mut orthonormal: Vec<Vec<f64>> = vec![];
     for mode in &modal.modes {
         if taken.len() == wanted {
             break;
-        }
-        if taken.iter().any(|f| (f - mode.frequency_hz).abs() <= 1e-6 * f.abs().max(1e-9)) {
-            continue;
         }
         let shape =
             if full_span { symmetrise(&mode.shape, model.wing.root_node()) } else { mode.shape.clone() };
@@ -447,10 +527,29 @@ pub fn initial_velocities(
         if !(peak > 1e-6) {
             continue; // antisymmetric
         }
-        taken.push(mode.frequency_hz);
-        velocity.iter_mut().zip(&shape).for_each(|(v, s)| *v += settings.excitation * s / peak);
+        let Some(direction) = new_direction(&shape, &orthonormal) else {
+            continue; // the other member of a degenerate pair
+        };
+        orthonormal.push(direction);
+        taken.push((mode.omega_rad_s, shape.iter().map(|x| x / peak).collect()));
     }
-    Ok(velocity)
+    Ok(taken)
+}
+
+/// The unit part of `shape` orthogonal to the orthonormal `basis` (Gram–Schmidt, twice for
+/// round-off), or `None` when that part is below 1e-3 of the shape (linearly dependent).
+fn new_direction(shape: &[f64], basis: &[Vec<f64>]) -> Option<Vec<f64>> {
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let norm = dot(shape, shape).sqrt();
+    let mut rest = shape.to_vec();
+    for _ in 0..2 {
+        for b in basis {
+            let c = dot(&rest, b);
+            rest.iter_mut().zip(b).for_each(|(r, x)| *r -= c * x);
+        }
+    }
+    let left = dot(&rest, &rest).sqrt();
+    (left > 1e-3 * norm).then(|| rest.iter().map(|x| x / left).collect())
 }
 
 /// The symmetric part of a full-span nodal field about the mid-span node `root`: the
@@ -514,23 +613,36 @@ pub fn flutter_analysis(
     })
 }
 
-/// Analyse the sweep speeds in increasing order, each from the last equilibrium found as
-/// the static guess; the points and their equilibria (`None` without one).
+/// Analyse the sweep speeds in increasing order, each from the last equilibrium (and roots)
+/// found; the points and their states (`None` without an equilibrium). The eigenvalue
+/// method prepares blocks of twice the threads' count of speeds in parallel (each from the
+/// last equilibrium before the block), then continues the roots through the block in order.
 fn sweep_speeds(
     problem: &FlutterProblem<'_>,
     observer: &mut dyn FnMut(&SpeedPoint),
-) -> Result<(Vec<SpeedPoint>, Vec<Option<BeamState>>), AeroelasticError> {
+) -> Result<(Vec<SpeedPoint>, Vec<Option<SpeedState>>), AeroelasticError> {
     let mut points: Vec<SpeedPoint> = vec![];
-    let mut states: Vec<Option<BeamState>> = vec![];
-    let mut guess: Option<BeamState> = None;
-    for u in problem.settings.speeds() {
-        let (point, state) = analyse_speed(problem, u, guess.as_ref())?;
-        observer(&point);
-        if state.is_some() {
-            guess = state.clone();
+    let mut states: Vec<Option<SpeedState>> = vec![];
+    let mut guess: Option<SpeedState> = None;
+    let speeds = problem.settings.speeds();
+    let block = match problem.settings.method {
+        FlutterMethod::Identification => 1,
+        FlutterMethod::Eigenvalues => 2 * rayon::current_num_threads(),
+    };
+    for speeds in speeds.chunks(block) {
+        let beam = guess.as_ref().map(|s| &s.beam);
+        let prepared: Vec<Result<PreparedSpeed, AeroelasticError>> =
+            speeds.par_iter().map(|&u| prepare_speed(problem, u, beam)).collect();
+        for p in prepared {
+            let previous = guess.as_ref().map(|s| s.tracks.as_slice()).unwrap_or(&[]);
+            let (point, state) = finish_speed(problem, p?, previous)?;
+            observer(&point);
+            if state.is_some() {
+                guess = state.clone();
+            }
+            points.push(point);
+            states.push(state);
         }
-        points.push(point);
-        states.push(state);
     }
     Ok((points, states))
 }
@@ -569,8 +681,8 @@ struct Bracket {
     lo: SpeedPoint,
     /// The unstable point (higher speed).
     hi: SpeedPoint,
-    /// The equilibrium at `lo`: the static guess of the next bisection point.
-    lo_state: Option<BeamState>,
+    /// What the next bisection point starts from: the equilibrium (and roots) at `lo`.
+    lo_state: Option<SpeedState>,
 }
 
 /// Bisection of `bracket` until it is no wider than `refine_tolerance_mps` (m/s; none when

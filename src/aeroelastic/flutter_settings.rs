@@ -3,11 +3,32 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Settings of the flutter analysis (study files: `flutter:`; the sweep fields and `modes`
-/// and `refine_tolerance_mps` are those of the study's `FlutterSpec`).
+/// How the roots at each speed are found.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FlutterMethod {
+    /// Time-domain identification: a free response of the nonlinear coupled model with a
+    /// prescribed wake, its roots by the matrix pencil ([`super::identification`]).
+    #[default]
+    Identification,
+    /// The eigenvalues of the coupled step linearised about the equilibrium
+    /// ([`crate::linear`]; frozen wake geometry, the beam in a basis of `basis_modes`
+    /// structural modes), each root continued from the previous speed.
+    Eigenvalues,
+}
+
+/// Settings of the flutter analysis (study files: `flutter:`; the sweep fields, `modes`,
+/// `refine_tolerance_mps`, `method` and `basis_modes` are those of the study's `FlutterSpec`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FlutterSettings {
+    /// How the roots are found. Default `identification`.
+    pub method: FlutterMethod,
+    /// Structural modes (symmetric ones for a full-span wing) spanning the beam's unknowns
+    /// in the eigenvalue method (≥ 1; the Galerkin reduction of the beam equations).
+    /// Default 12: on the paper's flutter case the critical root moves by 2e-4 in ζ and
+    /// 0.02 % in frequency against all the beam's unknowns (tests/flutter_eigenvalues.rs).
+    pub basis_modes: usize,
     /// Lowest speed of the sweep (m/s, > 0). Default 10.
     pub speed_min_mps: f64,
     /// Highest speed of the sweep (m/s, > `speed_min_mps`); included when it lies on the
@@ -29,7 +50,8 @@ pub struct FlutterSettings {
     /// Initial part of the response left out of the identification (s, ≥ 0). Default 0.1.
     pub skip_s: f64,
     /// Structural modes (symmetric ones for a full-span wing) whose shapes set the initial
-    /// velocities (≥ 1). Default 6.
+    /// velocities of the identification, or start the roots of the eigenvalue method at the
+    /// lowest speed (≥ 1). Default 6.
     pub excited_modes: usize,
     /// Initial velocity of each excited mode at its largest component (m/s or rad/s, > 0).
     /// Default 0.01.
@@ -66,6 +88,8 @@ pub const MAX_SPEEDS: usize = 10_000;
 impl Default for FlutterSettings {
     fn default() -> Self {
         Self {
+            method: FlutterMethod::Identification,
+            basis_modes: 12,
             speed_min_mps: 10.0,
             speed_max_mps: 40.0,
             speed_step_mps: 1.0,
@@ -104,6 +128,9 @@ impl FlutterSettings {
         }
         if self.modes == 0 {
             return Err("modes must be at least 1".into());
+        }
+        if self.basis_modes == 0 {
+            return Err("basis_modes must be at least 1".into());
         }
         if !(self.refine_tolerance_mps >= 0.0 && self.refine_tolerance_mps.is_finite()) {
             return Err("refine_tolerance_mps must be non-negative".into());

@@ -6,6 +6,7 @@ pub mod control_input;
 pub mod controls;
 pub mod dynamics;
 pub mod flutter;
+pub mod flutter_eigen;
 pub mod flutter_settings;
 pub mod gust_encounter;
 pub mod identification;
@@ -19,8 +20,8 @@ pub use dynamics::{
     AeroelasticSimulation, DynamicCouplingSettings, LatticeMotion, StepRecord, StepStatus, Timing,
 };
 pub use flutter::{
-    FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution, FlutterStatus, PointStatus, SpeedPoint,
-    analyse_speed, flutter_analysis, newmark_damping_ratio, symmetric_flutter_model,
+    FlutterMethod, FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution, FlutterStatus, PointStatus,
+    SpeedPoint, SpeedState, analyse_speed, flutter_analysis, newmark_damping_ratio, symmetric_flutter_model,
 };
 pub use gust_encounter::{GustEncounter, GustVelocity};
 pub use identification::{IdentifiedRoot, PencilSettings, damped_cosine, matrix_pencil};
@@ -42,6 +43,9 @@ pub enum AeroelasticError {
     /// Settings out of range.
     #[error("invalid settings: {0}")]
     InvalidSettings(String),
+    /// The linearisation about an equilibrium failed.
+    #[error(transparent)]
+    Linear(#[from] crate::linear::LinearError),
 }
 
 /// Ranges shared by the relaxed fixed-point iterations (static and dynamic coupling):

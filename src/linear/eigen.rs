@@ -129,6 +129,11 @@ impl Characteristic {
         }
     }
 
+    /// Size of the beam basis (its last rows and columns of `T(z)`).
+    pub fn basis_size(&self) -> usize {
+        self.basis.ncols()
+    }
+
     /// Size of `T(z)`: the bound circulations and the basis.
     pub fn dimension(&self) -> usize {
         self.sizes.n + self.basis.ncols()
@@ -207,7 +212,7 @@ impl Characteristic {
 
     /// The root nearest (by Newton's method) to the continuous-time guess `s0` (1/s) with
     /// the start vector `start` (e.g. [`Self::beam_start`]); converged when
-    /// `|δz| ≤ tolerance |z|`. The iteration converges quadratically down to about 1e-9
+    /// `|δz| ≤ tolerance |z|` after at least two steps. The iteration converges quadratically down to about 1e-9
     /// (the beam rows are some 1e10 times the aerodynamic ones), so a tolerance of 1e-8 is
     /// the practical one.
     pub fn root_near(
@@ -233,7 +238,7 @@ impl Characteristic {
             }
             z -= step;
             v = u / wu;
-            if step.norm() <= tolerance * z.norm() {
+            if it > 1 && step.norm() <= tolerance * z.norm() {
                 let s = z.ln() / dt;
                 let freq_hz = s.im.abs() / (2.0 * std::f64::consts::PI);
                 let damping_ratio = -s.re / s.norm();

@@ -31,7 +31,7 @@ use super::geometry::{
 };
 use super::kernel::{segment_gradient, segment_jacobian};
 use super::{LinearError, WakeGeometry};
-use crate::uvlm::biot_savart::FRAC_1_4PI;
+use crate::uvlm::biot_savart::{FRAC_1_4PI, segment_velocity};
 use crate::uvlm::forces::{AdjacentRing, for_each_adjacent_ring, for_each_bound_edge};
 use crate::uvlm::{Inputs, Lattice, UvlmSettings, UvlmState};
 
@@ -248,10 +248,14 @@ fn edge_field(
                 }
             }
             unit.velocity
-        } else {
+        } else if seg.net != 0.0 {
             let (unit, unit_gradient) = segment_gradient(&mid, &a, &b, FRAC_1_4PI, delta2);
             gradient += unit_gradient * seg.net;
             unit
+        } else {
+            // No net circulation (e.g. the spanwise segments of a steady wake): only the
+            // rings' unit velocities need it.
+            Vector3::from(segment_velocity(mid.into(), a.into(), b.into(), FRAC_1_4PI, delta2))
         };
         induced += unit_velocity * seg.net;
         let Some(sens) = sens.as_mut() else { continue };

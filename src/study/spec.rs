@@ -444,6 +444,11 @@ pub struct FlutterSpec {
     pub refine_tolerance_mps: f64,
     /// Roots kept per speed, the largest amplitudes (≥ 1). Default: 10.
     pub modes: usize,
+    /// How the roots are found: `identification` (free responses of the nonlinear model)
+    /// or `eigenvalues` (the linearised coupled step). Default: identification.
+    pub method: crate::aeroelastic::FlutterMethod,
+    /// Structural modes spanning the beam in the eigenvalue method (≥ 1). Default: 12.
+    pub basis_modes: usize,
 }
 
 impl Default for FlutterSpec {
@@ -455,6 +460,8 @@ impl Default for FlutterSpec {
             speed_step_mps: solver.speed_step_mps,
             refine_tolerance_mps: solver.refine_tolerance_mps,
             modes: solver.modes,
+            method: solver.method,
+            basis_modes: solver.basis_modes,
         }
     }
 }
@@ -469,6 +476,8 @@ impl FlutterSpec {
             speed_step_mps: self.speed_step_mps,
             refine_tolerance_mps: self.refine_tolerance_mps,
             modes: self.modes,
+            method: self.method,
+            basis_modes: self.basis_modes,
             wake_chords,
             ..crate::aeroelastic::FlutterSettings::default()
         }

@@ -344,6 +344,7 @@ fn flutter(is: &mut Issues, at: &FieldPath, f: &FlutterSpec) {
         );
     }
     is.at_least(at, "modes", f.modes, 1);
+    is.at_least(at, "basis_modes", f.basis_modes, 1);
 }
 
 fn control(is: &mut Issues, at: &FieldPath, c: &ControlSpec, kind: AnalysisKind) {

@@ -6,7 +6,10 @@
 //! The model is the paper's cantilever semi-wing against a wall, as the symmetric full span
 //! ([`crate::aeroelastic::symmetric_flutter_model`]): a hinged wing of `wing.elements`
 //! elements over the full span, a cantilever of `wing.elements` per semi-span (doubled).
-//! Gravity from `flight.gravity`; `aero.chordwise_panels` and `aero.wake_chords`.
+//! Gravity from `flight.gravity`; `aero.chordwise_panels` and `aero.wake_chords`. The roots
+//! come from free responses of the nonlinear model (`flutter.method: identification`) or
+//! from the eigenvalues of the step linearised about each equilibrium (`eigenvalues`, the
+//! beam in `flutter.basis_modes` structural modes).
 //!
 //! Tables: `wing_outline` (the study's wing as the lattice of its static model sees it, not
 //! the symmetric full span of the flutter model), `modes`, one row per identified root and
