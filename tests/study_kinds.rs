@@ -297,6 +297,52 @@ control: { aileron_deg: [[0.0, 0.0], [1.0, 0.0]] }
     assert!(tips.iter().all(|d| *d < 1e-4), "tip drift {tips:?} m");
 }
 
+/// The flutter kind by eigenvalues (docs/REFERENCES.md, "Flutter from the eigenvalues of the
+/// linearised step") on the same coarse case, speeds 31 and 32 m/s: the flutter speed within
+/// 3 % of Patil's 32.21 m/s (issue 18's acceptance; tests/flutter_eigenvalues.rs measures
+/// 31.49 m/s on a 1 m/s sweep), and the flutter mode as 8 beam snapshots over one cycle
+/// whose opposite phases are mirror images about one equilibrium (z₀ + z₄ = z₂ + z₆ at
+/// every node, 1e-9 m).
+#[test]
+fn flutter_study_by_eigenvalues_writes_the_flutter_mode() {
+    let dir = scratch("flutter_eigenvalues");
+    let (lake, out) = run(
+        &dir,
+        "study: tiny_flutter_eig\nkind: flutter\nwing: { support: cantilever, elements: 8 }\n\
+         flight: { pitch_deg: 0.0, gravity: false }\naero: { chordwise_panels: 4, wake_chords: 30.0 }\n\
+         flutter: { speed_min_mps: 31.0, speed_max_mps: 32.0, speed_step_mps: 1.0, method: eigenvalues }\n",
+    );
+    assert_ok(&lake, &out);
+    let m = metrics(&lake);
+    let u = m["flutter_speed_mps"];
+    println!("eigenvalue flutter {u} m/s, {} Hz", m["flutter_freq_hz"]);
+    assert!((u / 32.21 - 1.0).abs() < 0.03, "flutter speed {u}");
+    let snaps = table(&lake, Table::BeamSnapshots);
+    let steps = i64s(&snaps, "step");
+    let nodes = steps.iter().filter(|&&k| k == 0).count();
+    assert_eq!(steps.len(), 8 * nodes, "8 snapshots of {nodes} nodes");
+    let (z, node) = (f64s(&snaps, "z_m"), i64s(&snaps, "node"));
+    let at = |k: i64| -> Vec<f64> {
+        let mut rows: Vec<(i64, f64)> = steps
+            .iter()
+            .zip(&node)
+            .zip(&z)
+            .filter(|((s, _), _)| **s == k)
+            .map(|((_, n), z)| (*n, *z))
+            .collect();
+        rows.sort_by_key(|r| r.0);
+        rows.into_iter().map(|r| r.1).collect()
+    };
+    let (z0, z4, z2, z6) = (at(0), at(4), at(2), at(6));
+    let mean_gap = z0
+        .iter()
+        .zip(&z4)
+        .zip(z2.iter().zip(&z6))
+        .map(|((a, b), (c, d))| ((a + b) - (c + d)).abs())
+        .fold(0.0, f64::max);
+    assert!(mean_gap < 1e-9, "half a cycle apart about the same equilibrium: {mean_gap:e}");
+}
+
 /// The flutter kind end to end (docs/REFERENCES.md, "Patil linear flutter of the HALE wing";
 /// issue 5): Patil's linear case (0°
 /// pitch, no gravity) on the coarse cantilever (8 elements per semi-span, the symmetric full

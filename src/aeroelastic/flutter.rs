@@ -90,10 +90,34 @@ pub struct SpeedPoint {
     pub lift_n: f64,
     /// Whether the point was added by the bisection (not a sweep speed).
     pub refinement: bool,
-    /// The eigenvalue method's critical root's beam shape: six complex values per node
-    /// (`δR` in A, then `δψ`; clamped nodes zero), scaled to 1 at its largest translation;
-    /// empty otherwise.
-    pub critical_shape: Vec<nalgebra::Complex<f64>>,
+    /// The eigenvalue method's critical root with its shape (`None` for the identification
+    /// or without an oscillatory root).
+    pub critical_mode: Option<CriticalMode>,
+}
+
+/// The shape of a critical root about its equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CriticalMode {
+    /// The static equilibrium.
+    pub equilibrium: BeamState,
+    /// Six complex values per node (`δR` in A, then `δψ`; clamped nodes zero), scaled to 1
+    /// at its largest translation (m per unit, rad per unit).
+    pub shape: Vec<nalgebra::Complex<f64>>,
+    /// The root's frequency (Hz).
+    pub freq_hz: f64,
+}
+
+impl CriticalMode {
+    /// The beam at phase `phase` (rad) of the oscillation with largest translation
+    /// `amplitude_m`: `q = q_0 + a Re(shape e^{iφ})` (the rotations added to first order).
+    pub fn at_phase(&self, phase: f64, amplitude_m: f64) -> BeamState {
+        let mut state = self.equilibrium.clone();
+        let turn = nalgebra::Complex::from_polar(1.0, phase);
+        for (q, v) in state.q.iter_mut().zip(&self.shape) {
+            *q += amplitude_m * (v * turn).re;
+        }
+        state
+    }
 }
 
 impl SpeedPoint {
@@ -217,7 +241,7 @@ fn prepare_speed(
         tip_deflection_m: f64::NAN,
         lift_n: f64::NAN,
         refinement: false,
-        critical_shape: vec![],
+        critical_mode: None,
     };
     let equilibrium =
         solve_static_aeroelastic(problem.model, &marching.flight, &marching.uvlm, problem.statics, guess)?;
@@ -263,7 +287,11 @@ fn finish_speed(
         Some(linear) => {
             let found = linear.roots(settings, previous);
             point.roots = found.roots;
-            point.critical_shape = found.critical_shape;
+            point.critical_mode = found.critical.map(|(shape, freq_hz)| CriticalMode {
+                equilibrium: equilibrium.clone(),
+                shape,
+                freq_hz,
+            });
             if point.roots.is_empty() {
                 point.status = PointStatus::NotIdentified("no eigenvalue iteration converged".into());
             }

@@ -48,8 +48,9 @@ pub struct TrackedRoot {
 pub(super) struct LinearRoots {
     pub(super) roots: Vec<FlutterRoot>,
     pub(super) tracks: Vec<Option<TrackedRoot>>,
-    /// The beam shape of the least damped oscillatory root (see `SpeedPoint::critical_shape`).
-    pub(super) critical_shape: Vec<C>,
+    /// The beam shape of the least damped oscillatory root (see `CriticalMode::shape`) and
+    /// its frequency (Hz).
+    pub(super) critical: Option<(Vec<C>, f64)>,
 }
 
 /// The linear model of one speed, ready for its roots.
@@ -114,9 +115,9 @@ impl LinearModel {
             .iter()
             .filter(|r| r.freq_hz >= settings.min_frequency_hz)
             .min_by(|a, b| a.damping_ratio.total_cmp(&b.damping_ratio));
-        let critical_shape = critical.map(|r| node_shape(&self.nodes, &ch.beam_shape(r))).unwrap_or_default();
+        let critical = critical.map(|r| (node_shape(&self.nodes, &ch.beam_shape(r)), r.freq_hz));
         let roots = table_roots(&found, settings.min_frequency_hz, settings.modes);
-        LinearRoots { roots, tracks, critical_shape }
+        LinearRoots { roots, tracks, critical }
     }
 }
 

@@ -20,8 +20,9 @@ pub use dynamics::{
     AeroelasticSimulation, DynamicCouplingSettings, LatticeMotion, StepRecord, StepStatus, Timing,
 };
 pub use flutter::{
-    FlutterMethod, FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution, FlutterStatus, PointStatus,
-    SpeedPoint, SpeedState, analyse_speed, flutter_analysis, newmark_damping_ratio, symmetric_flutter_model,
+    CriticalMode, FlutterMethod, FlutterProblem, FlutterRoot, FlutterSettings, FlutterSolution,
+    FlutterStatus, PointStatus, SpeedPoint, SpeedState, analyse_speed, flutter_analysis,
+    newmark_damping_ratio, symmetric_flutter_model,
 };
 pub use gust_encounter::{GustEncounter, GustVelocity};
 pub use identification::{IdentifiedRoot, PencilSettings, damped_cosine, matrix_pencil};

@@ -452,6 +452,8 @@ pub mod params {
         SPEED_MAX_MPS = "speed_max_mps", Real, &["/flutter/speed_max_mps"];
         SPEED_STEP_MPS = "speed_step_mps", Real, &["/flutter/speed_step_mps"];
         REFINE_TOLERANCE_MPS = "refine_tolerance_mps", Real, &["/flutter/refine_tolerance_mps"];
+        FLUTTER_METHOD = "flutter_method", Text, &["/flutter/method"];
+        BASIS_MODES = "basis_modes", Int, &["/flutter/basis_modes"];
         OPTIMAL_COST = "optimal_cost", Text, &["/optimal/cost"];
         TARGET_SIDE_FORCE_RATIO = "target_side_force_ratio", Real, &["/optimal/target_side_force_ratio"];
         T_V_FRACTION = "t_v_fraction", Real, &["/optimal/t_v_fraction"];

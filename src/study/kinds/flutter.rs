@@ -14,6 +14,9 @@
 //! Tables: `wing_outline` (the study's wing as the lattice of its static model sees it, not
 //! the symmetric full span of the flutter model), `modes`, one row per identified root and
 //! speed (V-g-f data: `speed_mps`, `mode`, `freq_hz`, `damping_ratio`, `real`, `imag`).
+//! With the eigenvalue method, `beam_snapshots` holds the critical root's mode shape at the
+//! analysed speed nearest the flutter speed: 8 snapshots over one cycle (`step` 0–7, `t_s`
+//! the phase over 2π f), the largest translation 5 % of the semi-span.
 //! Metrics: `pitch_deg`, `speeds_analysed`, `flutter_speed_mps` and `flutter_freq_hz` (when a
 //! crossing is found), `divergence_speed_mps` (when found); with trim also `trim_solves`,
 //! `target_lift_n`.
@@ -21,6 +24,7 @@
 //! when it is not (speeds without identified roots, or unstable from the lowest speed).
 
 use super::aero::setup;
+use super::common::beam_snapshot;
 use crate::aeroelastic::{
     DynamicCouplingSettings, FlutterProblem, FlutterStatus, SpeedPoint, flutter_analysis,
     symmetric_flutter_model,
@@ -90,6 +94,9 @@ pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress
             });
         }
     }
+    if let Some(u) = solution.flutter_speed_mps {
+        flutter_mode_snapshots(sink, &model, &solution.points, u);
+    }
     sink.record(&M::SPEEDS_ANALYSED, solution.points.len() as f64);
     if let (Some(u), Some(f)) = (solution.flutter_speed_mps, solution.flutter_freq_hz) {
         sink.record(&M::FLUTTER_SPEED_MPS, u);
@@ -101,5 +108,32 @@ pub fn run(config: &TaskConfig, sink: &mut dyn TaskSink, progress: &dyn Progress
     match solution.status {
         FlutterStatus::Flutter | FlutterStatus::NoFlutterInRange => TaskOutcome::Ok,
         FlutterStatus::Incomplete(why) => TaskOutcome::Failed(format!("flutter: {why}")),
+    }
+}
+
+/// Snapshots per cycle of the flutter mode.
+const MODE_SNAPSHOTS: usize = 8;
+
+/// The critical root's shape at the analysed speed nearest `flutter_speed_mps` (m/s) as
+/// [`MODE_SNAPSHOTS`] beam snapshots over one cycle, its largest translation 5 % of the
+/// semi-span (nothing without a shape).
+fn flutter_mode_snapshots(
+    sink: &mut dyn TaskSink,
+    model: &crate::aeroelastic::AeroelasticModel,
+    points: &[SpeedPoint],
+    flutter_speed_mps: f64,
+) {
+    let nearest = points
+        .iter()
+        .filter_map(|p| p.critical_mode.as_ref().map(|m| (p.speed_mps, m)))
+        .min_by(|a, b| (a.0 - flutter_speed_mps).abs().total_cmp(&(b.0 - flutter_speed_mps).abs()));
+    let Some((_, mode)) = nearest else { return };
+    let (root, tip) = (model.wing.root_node(), model.wing.tip_node());
+    let semi_span = (mode.equilibrium.position(tip) - mode.equilibrium.position(root)).norm();
+    for k in 0..MODE_SNAPSHOTS {
+        let phase = 2.0 * std::f64::consts::PI * k as f64 / MODE_SNAPSHOTS as f64;
+        let state = mode.at_phase(phase, 0.05 * semi_span);
+        let t_s = phase / (2.0 * std::f64::consts::PI * mode.freq_hz);
+        beam_snapshot(sink, k, t_s, &model.beam, &state);
     }
 }
