@@ -1,8 +1,8 @@
 //! Flutter by the eigenvalues of the linearised coupled step (`flutter.method: eigenvalues`)
 //! against the time-domain identification and Patil's linear flutter, on the coarse
 //! symmetric HALE model of `tests/aeroelastic_flutter.rs` (16 elements over the full span,
-//! 4 chordwise panels, 30 chords of wake). References: docs/REFERENCES.md, "Flutter from
-//! the eigenvalues of the linearised step".
+//! 4 chordwise panels, 30 chords of wake). References:
+//! docs/REFERENCES.md, "Flutter from the eigenvalues of the linearised step".
 
 use flexwing::aeroelastic::{
     DynamicCouplingSettings, FlutterMethod, FlutterProblem, FlutterSettings, FlutterSolution, FlutterStatus,

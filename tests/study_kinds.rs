@@ -297,8 +297,8 @@ control: { aileron_deg: [[0.0, 0.0], [1.0, 0.0]] }
     assert!(tips.iter().all(|d| *d < 1e-4), "tip drift {tips:?} m");
 }
 
-/// The flutter kind by eigenvalues (docs/REFERENCES.md, "Flutter from the eigenvalues of the
-/// linearised step") on the same coarse case, speeds 31 and 32 m/s: the flutter speed within
+/// The flutter kind by eigenvalues
+/// (docs/REFERENCES.md, "Flutter from the eigenvalues of the linearised step") on the same coarse case, speeds 31 and 32 m/s: the flutter speed within
 /// 3 % of Patil's 32.21 m/s (issue 18's acceptance; tests/flutter_eigenvalues.rs measures
 /// 31.49 m/s on a 1 m/s sweep), and the flutter mode as 8 beam snapshots over one cycle
 /// whose opposite phases are mirror images about one equilibrium (z₀ + z₄ = z₂ + z₆ at
