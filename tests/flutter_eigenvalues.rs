@@ -35,9 +35,16 @@ fn print_point(p: &SpeedPoint) {
     println!("U {:.3} m/s: {}", p.speed_mps, roots.join(" | "));
 }
 
-fn solve(gravity: bool, pitch_deg: f64, settings: &FlutterSettings) -> FlutterSolution {
+/// `f` of the flutter problem of the coarse model at `pitch_deg` with `settings` (default
+/// couplings).
+fn with_problem<R>(
+    gravity: bool,
+    pitch_deg: f64,
+    settings: &FlutterSettings,
+    f: impl FnOnce(&FlutterProblem<'_>) -> R,
+) -> R {
     let (rho, model) = coarse_model(gravity);
-    let problem = FlutterProblem {
+    f(&FlutterProblem {
         model: &model,
         density_kg_m3: rho,
         pitch_rad: pitch_deg.to_radians(),
@@ -45,8 +52,11 @@ fn solve(gravity: bool, pitch_deg: f64, settings: &FlutterSettings) -> FlutterSo
         statics: &StaticCouplingSettings::default(),
         dynamic: &DynamicCouplingSettings::default(),
         settings,
-    };
-    flutter_analysis(&problem, &mut print_point).unwrap()
+    })
+}
+
+fn solve(gravity: bool, pitch_deg: f64, settings: &FlutterSettings) -> FlutterSolution {
+    with_problem(gravity, pitch_deg, settings, |problem| flutter_analysis(problem, &mut print_point).unwrap())
 }
 
 /// The paper's σ = 1 case at 4° with the wing's weight, coarse mesh: the identification of
@@ -85,19 +95,10 @@ fn eigenvalue_flutter_of_the_linear_wing_is_near_patil() {
 /// ζ and 0.2 % in frequency.
 #[test]
 fn the_modal_basis_converges_to_the_full_linear_model() {
-    let (rho, model) = coarse_model(true);
     let critical = |basis_modes: usize| {
         let settings = FlutterSettings { basis_modes, ..eigenvalue_settings([22.0, 23.0, 1.0], 0.0) };
-        let problem = FlutterProblem {
-            model: &model,
-            density_kg_m3: rho,
-            pitch_rad: 4f64.to_radians(),
-            uvlm: &UvlmSettings::default(),
-            statics: &StaticCouplingSettings::default(),
-            dynamic: &DynamicCouplingSettings::default(),
-            settings: &settings,
-        };
-        let (point, _) = analyse_speed(&problem, 22.0, None).unwrap();
+        let (point, _) =
+            with_problem(true, 4.0, &settings, |problem| analyse_speed(problem, 22.0, None).unwrap());
         print_point(&point);
         *point.critical().unwrap()
     };

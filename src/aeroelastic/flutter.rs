@@ -219,7 +219,7 @@ pub fn analyse_speed(
 
 /// The part of a speed's analysis that does not need the previous speed's roots: the static
 /// equilibrium from the guess `guess`, and for the eigenvalue method the linear model.
-pub(super) struct PreparedSpeed {
+struct PreparedSpeed {
     point: SpeedPoint,
     marching: SpeedMarching,
     equilibrium: Option<BeamState>,
@@ -492,22 +492,30 @@ fn significant_roots(found: &[IdentifiedRoot], settings: &FlutterSettings) -> Ve
         .filter(|r| r.amplitude >= settings.min_amplitude * largest && r.amplitude > 0.0)
         .take(settings.modes)
         .map(|r| {
-            let oscillatory = r.freq_hz >= settings.min_frequency_hz;
-            let (imag, freq) = if oscillatory { (r.imag, r.freq_hz) } else { (0.0, 0.0) };
-            let magnitude = r.real.hypot(imag);
-            FlutterRoot {
-                mode: 0,
-                freq_hz: freq,
-                damping_ratio: if magnitude > 0.0 { -r.real / magnitude } else { 0.0 },
-                real: r.real,
-                imag,
-                amplitude: r.amplitude / largest,
-            }
+            FlutterRoot::new(r.real, r.imag, r.freq_hz, r.amplitude / largest, settings.min_frequency_hz)
         })
         .collect();
-    kept.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
-    kept.iter_mut().enumerate().for_each(|(i, r)| r.mode = i);
+    numbered_by_frequency(&mut kept);
     kept
+}
+
+impl FlutterRoot {
+    /// A root `s = real + i imag` (1/s, rad/s) of frequency `freq_hz` and relative
+    /// `amplitude`; below `min_frequency_hz` it is real (imag and frequency 0), and
+    /// `ζ = −real / |s|` (0 at s = 0). Its `mode` is set by [`numbered_by_frequency`].
+    pub(super) fn new(real: f64, imag: f64, freq_hz: f64, amplitude: f64, min_frequency_hz: f64) -> Self {
+        let oscillatory = freq_hz >= min_frequency_hz;
+        let (imag, freq_hz) = if oscillatory { (imag, freq_hz) } else { (0.0, 0.0) };
+        let magnitude = real.hypot(imag);
+        let damping_ratio = if magnitude > 0.0 { -real / magnitude } else { 0.0 };
+        Self { mode: 0, freq_hz, damping_ratio, real, imag, amplitude }
+    }
+}
+
+/// Sort `roots` by increasing frequency and number them `mode = 0, 1, …` in that order.
+pub(super) fn numbered_by_frequency(roots: &mut [FlutterRoot]) {
+    roots.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    roots.iter_mut().enumerate().for_each(|(i, r)| r.mode = i);
 }
 
 /// Indices into `q` of the identification outputs: heave and twist of the starboard tip

@@ -19,7 +19,9 @@ use nalgebra::{Complex, DVector};
 
 use super::AeroelasticError;
 use super::dynamics::{AeroelasticSimulation, DynamicCouplingSettings};
-use super::flutter::{FlutterProblem, FlutterRoot, FlutterSettings, SpeedMarching, symmetric_modes};
+use super::flutter::{
+    FlutterProblem, FlutterRoot, FlutterSettings, SpeedMarching, numbered_by_frequency, symmetric_modes,
+};
 use crate::beam::{BeamState, NewmarkSettings};
 use crate::linear::coupled::{LinearAeroelastic, WakeGeometry};
 use crate::linear::eigen::{Characteristic, Root, basis_from_shapes};
@@ -172,22 +174,9 @@ fn upper_half(mut root: Root) -> Root {
 fn table_roots(found: &[Root], min_frequency_hz: f64, modes: usize) -> Vec<FlutterRoot> {
     let mut rows: Vec<FlutterRoot> = found
         .iter()
-        .map(|r| {
-            let oscillatory = r.freq_hz >= min_frequency_hz;
-            let imag = if oscillatory { r.s.im.abs() } else { 0.0 };
-            let magnitude = r.s.re.hypot(imag);
-            FlutterRoot {
-                mode: 0,
-                freq_hz: if oscillatory { r.freq_hz } else { 0.0 },
-                damping_ratio: if magnitude > 0.0 { -r.s.re / magnitude } else { 0.0 },
-                real: r.s.re,
-                imag,
-                amplitude: 1.0,
-            }
-        })
+        .map(|r| FlutterRoot::new(r.s.re, r.s.im.abs(), r.freq_hz, 1.0, min_frequency_hz))
         .collect();
-    rows.sort_by(|a, b| a.freq_hz.total_cmp(&b.freq_hz));
+    numbered_by_frequency(&mut rows);
     rows.truncate(modes);
-    rows.iter_mut().enumerate().for_each(|(i, r)| r.mode = i);
     rows
 }

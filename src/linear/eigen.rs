@@ -85,7 +85,7 @@ impl Characteristic {
     }
 
     /// The characteristic matrices of `model` with the beam's unknowns in the basis
-    /// `basis` (`nq × m`, full column rank; e.g. [`modal_basis`]).
+    /// `basis` (`nq × m`, full column rank; e.g. [`basis_from_shapes`]).
     pub fn projected(model: &LinearAeroelastic, basis: DMatrix<f64>) -> Self {
         let (s, b) = (model.sizes, &model.blocks);
         let phi_t = basis.transpose();

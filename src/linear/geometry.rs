@@ -43,12 +43,10 @@ pub struct Frozen {
     pub edges: Vec<Segment>,
     /// Ring vertices that move with the surface: flat indices below this (rows `0..=M`).
     pub movable: usize,
-    /// All vertices in use (rows `0..=M + n_wake`); those from `movable` on are the wake's,
-    /// rows `M + 1 …`, which a prescribed wake convects from the trailing edge's past
-    /// positions.
-    pub vertices: usize,
-    /// Vertices whose derivatives are wanted: `vertices` with a convected wake geometry,
-    /// `movable` with a frozen one.
+    /// Vertices whose derivatives are wanted: with a convected wake geometry every vertex in
+    /// use (rows `0..=M + n_wake`; those from `movable` on are the wake's, rows `M + 1 …`,
+    /// which a prescribed wake convects from the trailing edge's past positions), with a
+    /// frozen one `movable`.
     pub derived: usize,
 }
 
@@ -76,9 +74,11 @@ impl Frozen {
             edges.push(Segment { ends: [a, b], net, rings })
         });
         let movable = (lat.m + 1) * grid.cols;
-        let vertices = (lat.m + 1 + state.n_wake) * grid.cols;
-        let derived = if wake == WakeGeometry::Convected { vertices } else { movable };
-        Ok(Self { geo, grid, edges, movable, vertices, derived })
+        let derived = match wake {
+            WakeGeometry::Convected => (lat.m + 1 + state.n_wake) * grid.cols,
+            WakeGeometry::Frozen => movable,
+        };
+        Ok(Self { geo, grid, edges, movable, derived })
     }
 
     /// Grid vertex `k` (flat index, m).
